@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(libvox VERSION 0.1.0 LANGUAGES CXX)
+
+# libvox — visible points of discrete surfaces (Thürmer, Pousset, Braquelaire, DGCI 2000).
+# Every dependency comes from a Debian package through find_package; nothing is downloaded.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VOX_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VOX_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(VOX_WERROR "Treat warnings as errors" OFF)
+
+# Sanitizer build type: cmake -DCMAKE_BUILD_TYPE=Sanitize
+set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+    CACHE STRING "Flags for the Sanitize build type")
+set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "")
+set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+function(vox_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(VOX_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+add_subdirectory(libvox)
+add_subdirectory(experiments)
+
+if(VOX_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file Voxelization of closed meshes and analytic primitives into 6-connected objects
+/// (DESIGN.md, Definitions). The centre rule: a voxel belongs to an object iff its centre lies
+/// inside or on the closed solid.
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "vox/core/scene.hpp"
+#include "vox/mesh/mesh.hpp"
+#include "vox/mesh/primitive.hpp"
+
+namespace vox {
+
+/// How to place a grid over world-space bounds. Exactly one of resolution / voxel_size / box
+/// drives h: `resolution` = voxels along the longest axis of the bounds (default 64);
+/// `voxel_size` = h; `box` = explicit world box whose longest side gets `resolution` voxels.
+/// `padding` empty voxels (≥ 1) are added on every side.
+struct FitOptions {
+  int resolution = 64;
+  double voxel_size = 0.0;                       ///< > 0 overrides resolution
+  std::optional<Eigen::AlignedBox3d> box;        ///< replaces the bounds when set
+  int padding = 1;
+};
+
+/// Grid covering `bounds` (world). Voxel centres: origin + h·(i,j,k); the bounds' centre maps
+/// to the centre of the grid. \throws InvalidInput for empty bounds or bad options.
+GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options = {});
+
+enum class VoxelizeMethod {
+  Stabbing,  ///< one AABB-tree line query per (j,k) column, exact crossing decisions (default)
+  PerVoxel   ///< CGAL::Side_of_triangle_mesh per voxel centre (slow oracle)
+};
+
+/// Occupancy mask of a closed mesh (1 = centre inside or on the mesh). Nested or touching
+/// shells are handled by the winding number (non-zero = inside). Degenerate columns (through
+/// edges, vertices, or faces containing the column) are decided exactly.
+/// The mesh is mapped to index space first (p_is = (p_ws − origin) / h, in double); both
+/// methods see the same mapped mesh, so they agree voxel for voxel.
+/// \pre mesh is closed (validate it first). Thread safety: pure function.
+Grid3<std::uint8_t> voxelize_mesh(const TriangleMesh& mesh, const GridSpec& spec,
+                                  VoxelizeMethod method = VoxelizeMethod::Stabbing);
+
+/// Occupancy mask of an analytic primitive by the same centre rule (Primitive::contains).
+Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec);
+
+enum class ComponentPolicy {
+  KeepAll,      ///< every 6-component becomes its own object (default; nothing is lost)
+  KeepLargest,  ///< keep the largest 6-component of each input, report the dropped voxels
+  Fail          ///< an input with more than one 6-component is an error
+};
+
+/// One input solid of a scene: a mesh (with a name, usually its file) or a primitive.
+struct SceneInput {
+  std::string name;
+  std::variant<TriangleMesh, Primitive> solid;
+};
+
+struct SceneOptions {
+  ComponentPolicy components = ComponentPolicy::KeepAll;
+  VoxelizeMethod method = VoxelizeMethod::Stabbing;
+};
+
+/// What voxelization did, for the report: one entry per input.
+struct InputReport {
+  std::string name;
+  std::size_t voxels = 0;             ///< voxels of the input before the component policy
+  std::size_t components = 0;         ///< its 6-components
+  std::size_t dropped_voxels = 0;     ///< removed by KeepLargest
+  std::vector<ObjectId> objects;      ///< ids of the objects it became
+};
+struct VoxelizeReport {
+  std::vector<InputReport> inputs;
+  std::string summary() const;  ///< a few readable lines
+};
+
+/// Voxelize several solids into one scene with distinct object ids (1, 2, ... in input order,
+/// each 6-component of an input its own id under KeepAll). \throws InvalidInput when two
+/// inputs overlap (naming both and a shared voxel), when an input yields no voxel, or
+/// (Fail policy) when an input is not 6-connected; more than 65535 objects is an error.
+Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                     const SceneOptions& options = {}, VoxelizeReport* report = nullptr);
+
+/// World bounds of the inputs (union).
+Eigen::AlignedBox3d bounds(const std::vector<SceneInput>& inputs);
+
+/// Label the 6-components of a mask: returns a grid of component numbers (0 = not in mask,
+/// 1..n in order of their first voxel in linear order) and n.
+std::pair<Grid3<std::uint32_t>, std::uint32_t> components6(const Grid3<std::uint8_t>& mask);
+
+}  // namespace vox
