@@ -23,8 +23,8 @@ set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING 
 set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "")
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh CONFIG REQUIRED)  # before CGAL, whose FindOpenMesh.cmake would shadow it
 find_package(CGAL REQUIRED)
-find_package(OpenMesh REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
