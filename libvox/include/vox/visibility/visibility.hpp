@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file Visibility criteria (DESIGN.md, Visibility criteria; the paper's Sect. 3).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vox/camera/camera.hpp"
+#include "vox/core/scene.hpp"
+#include "vox/normals/normals.hpp"
+#include "vox/ray/discrete_ray.hpp"
+
+namespace vox {
+
+/// strict: any surface point on the ray occludes; tangent: surface points are ignored;
+/// halfspace: the paper's test (Sect. 3.3–3.4); skip:k: ignore the first k ray voxels, then
+/// strict.
+struct Criterion {
+  enum class Kind { Strict, Tangent, HalfSpace, Skip };
+  Kind kind = Kind::HalfSpace;
+  int skip = 0;
+  std::string name() const;  ///< "strict", "tangent", "halfspace", "skip:3"
+  static Criterion parse(const std::string& text);  ///< \throws InvalidInput
+};
+
+/// Per-point state; the numeric values are the PLY `state` property (stable schema).
+enum class PointState : std::uint8_t {
+  BackFacing = 0,
+  OccludedInside = 1,
+  OccludedSurface = 2,
+  Visible = 3
+};
+const char* to_string(PointState s);
+
+struct PointVisibility {
+  PointState state = PointState::BackFacing;
+  Coord blocker{-1, -1, -1};  ///< the occluding voxel, (−1,−1,−1) when none
+  std::int32_t steps = 0;     ///< ray voxels examined (0 for back-facing points)
+};
+
+struct VisibilityOptions {
+  Criterion criterion{};
+  RayOptions rays{};
+  /// |N⊥| ≤ parallel_eps (N_q parallel to the projection ray) ⇒ q occludes (halfspace).
+  double parallel_eps = 1e-9;
+};
+
+/// Decide every surface point (same order as `points`, normals aligned with it). Parallel over
+/// points (TBB); the output does not depend on the thread count.
+/// \throws InvalidInput if the perspective centre lies in an object voxel or outside is NaN.
+std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options);
+
+/// One point, for tests and tools (same semantics as compute_visibility).
+PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t point_index,
+                                 const SurfacePoints& points, const std::vector<Vec3>& normals,
+                                 const std::vector<std::int32_t>& point_of_voxel,
+                                 const Camera& camera, const VisibilityOptions& options);
+
+}  // namespace vox
