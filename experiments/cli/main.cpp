@@ -1,3 +1,39 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+// The `vox` program: one subcommand per capability. Errors are one line, exit code 1;
+// usage errors exit code 2 (CLI11's convention is kept for --help).
+
 #include <cstdio>
-int main() { std::puts("vox: under construction"); return 0; }
+#include <iostream>
+#include <map>
+
+#include "common.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vox — visible points of discrete surfaces (Thürmer, Pousset, Braquelaire 2000)"};
+  app.require_subcommand(1);
+  std::map<const CLI::App*, vox::cli::Runner> runners;
+  auto reg = [&](vox::cli::Runner r) { runners[app.get_subcommands({}).back()] = std::move(r); };
+  reg(vox::cli::add_voxelize(app));
+  reg(vox::cli::add_check(app));
+  reg(vox::cli::add_visible(app));
+  reg(vox::cli::add_run(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (auto* sub : app.get_subcommands())
+      if (auto it = runners.find(sub); it != runners.end()) return it->second();
+    return 2;
+  } catch (const vox::Error& e) {
+    std::fprintf(stderr, "vox: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "vox: error: out of memory (grid too large?)\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vox: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `vox visible`: the paper's decision for every surface point, written as PLY.
+
+#include <tbb/global_control.h>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "common.hpp"
+#include "visible.hpp"
+#include "vox/io/points.hpp"
+
+namespace vox::cli {
+
+void ViewArgs::add_to(CLI::App& app) {
+  auto* o = app.add_option("--ortho", ortho,
+                           "Orthographic viewing direction DX,DY,DZ (from the viewer into the "
+                           "scene)");
+  auto* p = app.add_option("--persp", persp,
+                           "Perspective camera EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]] (centre of "
+                           "projection, look-at (default: grid centre), up, field of view)");
+  o->excludes(p);
+  app.add_option("--criterion", criterion, "strict | tangent | halfspace | skip:K")
+      ->capture_default_str();
+  app.add_option("--rays", rays, "Discrete rays: 6 | 6s (supercover ties) | 26 | mixed")
+      ->capture_default_str();
+  app.add_option("--normals", normals,
+                 "Normal estimator: true | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | "
+                 "pca[:r=R] | cd")
+      ->capture_default_str();
+  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+}
+
+Camera ViewArgs::camera(const GridSpec& spec) const {
+  if (!ortho.empty()) return Camera::parse_ortho(ortho);
+  if (!persp.empty()) {
+    const Vec3 centre = spec.world(Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1),
+                                        0.5 * (spec.dims[2] - 1)));
+    return Camera::parse_persp(persp, centre);
+  }
+  throw InvalidInput("a camera is required: --ortho DX,DY,DZ or --persp EX,EY,EZ[,...]");
+}
+
+ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
+  ViewResult r;
+  r.camera = std::make_unique<Camera>(v.camera(ls.scene.spec()));
+  r.criterion = Criterion::parse(v.criterion);
+  r.rays = parse_ray_options(v.rays);
+  r.normal_spec = NormalSpec::parse(v.normals);
+  std::optional<tbb::global_control> limit;
+  if (v.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, v.threads);
+  r.points = surface_points(ls.scene);
+  Stopwatch sn;
+  r.normals = estimate_normals(ls.scene, r.points, r.normal_spec, &ls.geometry);
+  r.normal_seconds = sn.seconds();
+  VisibilityOptions opt;
+  opt.criterion = r.criterion;
+  opt.rays = r.rays;
+  Stopwatch sv;
+  r.visibility = compute_visibility(ls.scene, r.points, r.normals, *r.camera, opt);
+  r.visibility_seconds = sv.seconds();
+  return r;
+}
+
+void print_view_summary(const ViewResult& r) {
+  std::array<std::size_t, 4> counts{};
+  std::size_t rays = 0, steps = 0;
+  for (const auto& p : r.visibility) {
+    ++counts[static_cast<int>(p.state)];
+    if (p.state != PointState::BackFacing) ++rays;
+    steps += static_cast<std::size_t>(p.steps);
+  }
+  std::printf("camera %s, criterion %s, rays %s, normals %s\n",
+              r.camera->option_syntax().c_str(), r.criterion.name().c_str(),
+              to_string(r.rays).c_str(), r.normal_spec.name().c_str());
+  std::printf("surface points %zu: visible %zu, occluded by inside %zu, occluded by surface %zu, "
+              "back-facing %zu\n",
+              r.visibility.size(), counts[3], counts[1], counts[2], counts[0]);
+  const double t = r.visibility_seconds;
+  std::printf("normals %.3f s; visibility %.3f s: %zu rays (%.3g rays/s), %zu voxel steps "
+              "(%.3g steps/s)\n",
+              r.normal_seconds, t, rays, t > 0 ? rays / t : 0.0, steps,
+              t > 0 ? steps / t : 0.0);
+}
+
+PointsPly to_ply(const LoadedScene& ls, const ViewResult& r) {
+  PointsPly d;
+  d.spec = ls.scene.spec();
+  d.points = r.points;
+  d.normals = r.normals;
+  d.visibility = r.visibility;
+  d.comments = {{"scene", ls.description},
+                {"camera", r.camera->option_syntax()},
+                {"criterion", r.criterion.name()},
+                {"rays", to_string(r.rays)},
+                {"normals", r.normal_spec.name()},
+                {"border", std::to_string(static_cast<int>(ls.scene.border))}};
+  return d;
+}
+
+Runner add_visible(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "visible", "Decide the visibility of every surface point and write them as PLY");
+  auto args = std::make_shared<SceneArgs>();
+  auto view = std::make_shared<ViewArgs>();
+  auto out = std::make_shared<std::string>();
+  auto ascii = std::make_shared<bool>(false);
+  args->add_to(*sub, false);
+  view->add_to(*sub);
+  sub->add_option("-o,--output", *out, "Output points (.ply)");
+  sub->add_flag("--ascii", *ascii, "Write ASCII PLY (default: binary little-endian)");
+  return [=]() {
+    LoadedScene ls = load_scene(*args);
+    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
+    const ViewResult r = compute_view(ls, *view);
+    print_view_summary(r);
+    if (!out->empty()) {
+      write_points_ply(*out, to_ply(ls, r), !*ascii);
+      std::printf("wrote %s\n", out->c_str());
+    }
+    return 0;
+  };
+}
+
+}  // namespace vox::cli

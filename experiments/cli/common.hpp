@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file Shared pieces of the `vox` command-line program: scene loading from any source,
+/// small output helpers.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
+#include "vox/voxelize/voxelize.hpp"
+
+namespace vox::cli {
+
+/// Options every scene-taking command shares.
+struct SceneArgs {
+  std::vector<std::string> sources;  ///< mesh files, one .vol, or a built-in scene name
+  int resolution = 0;                ///< 0: the source's default (64 for meshes)
+  double voxel_size = 0.0;
+  std::string components = "keep-all";
+  bool allow_open = false;
+  bool allow_self_intersections = false;
+  int border = 6;
+  void add_to(CLI::App& app, bool many);
+};
+
+struct LoadedScene {
+  ClassifiedScene scene;
+  SceneGeometry geometry;
+  VoxelizeReport report;
+  std::vector<std::string> notes;  ///< what loading did (e.g. "mesh is open; --allow-open")
+  std::string description;
+};
+
+/// Built-in scenes: "paper:two-spheres" (Fig. 6, default 75^3), "paper:two-cuboids"
+/// (Fig. 7, default 50^3).
+bool is_builtin_scene(const std::string& name);
+std::vector<SceneInput> builtin_scene(const std::string& name, int* default_resolution);
+
+/// Load and classify. \throws vox::Error with a one-line message naming the file.
+LoadedScene load_scene(const SceneArgs& args);
+
+ComponentPolicy parse_components(const std::string& s);
+
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
+};
+
+/// JSON string literal.
+std::string json_str(const std::string& s);
+
+// Subcommands: each registers itself on the app and returns the function that runs it.
+using Runner = std::function<int()>;
+Runner add_voxelize(CLI::App& app);
+Runner add_check(CLI::App& app);
+Runner add_visible(CLI::App& app);
+Runner add_run(CLI::App& app);
+
+}  // namespace vox::cli

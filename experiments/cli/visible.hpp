@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+#include <memory>
+
+#include "common.hpp"
+#include "vox/io/points.hpp"
+#include "vox/visibility/visibility.hpp"
+
+namespace vox::cli {
+
+/// Camera, criterion, rays and normals options shared by visible / compare / render.
+struct ViewArgs {
+  std::string ortho, persp;
+  std::string criterion = "halfspace";
+  std::string rays = "26";
+  std::string normals = "tw";
+  int threads = 0;
+  void add_to(CLI::App& app);
+  Camera camera(const GridSpec& spec) const;
+};
+
+struct ViewResult {
+  std::unique_ptr<Camera> camera;
+  Criterion criterion;
+  RayOptions rays;
+  NormalSpec normal_spec;
+  SurfacePoints points;
+  std::vector<Vec3> normals;
+  std::vector<PointVisibility> visibility;
+  double normal_seconds = 0, visibility_seconds = 0;
+};
+
+ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v);
+void print_view_summary(const ViewResult& r);
+PointsPly to_ply(const LoadedScene& ls, const ViewResult& r);
+int print_topology(const LoadedScene& ls, bool json, int examples);
+
+}  // namespace vox::cli
