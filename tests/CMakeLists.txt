@@ -12,11 +12,14 @@ foreach(dir ${VOX_TEST_DIRS})
       target_compile_definitions(test_${dir} PRIVATE
         VOX_SHARED_MESHES="${VOX_SHARED_MESHES}"
         VOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        VOX_CLI="$<TARGET_FILE:vox>")
+        VOX_CLI="$<TARGET_FILE:vox>"
+        VOX_BENCH_DIR="${PROJECT_BINARY_DIR}")
       if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/needs_cgal)
         target_link_libraries(test_${dir} PRIVATE CGAL::CGAL)
       endif()
-      add_dependencies(test_${dir} vox)
+      if(dir STREQUAL "cli")
+        add_dependencies(test_${dir} vox)  # end-to-end tests run the program
+      endif()
       vox_warnings(test_${dir})
       gtest_discover_tests(test_${dir} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()
