@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// End-to-end tests of the `vox` program: bad input gives one clear line and no output file;
+// good input produces files that read back to what the library computes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "vox/io/points.hpp"
+#include "vox/io/volume.hpp"
+
+namespace vox {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+
+/// Run the vox program with arguments (shell-quoted by the caller), capturing both streams.
+Run vox(const std::string& args) {
+  static int counter = 0;
+  const fs::path dir = fs::temp_directory_path() / ("vox_cli_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path o = dir / ("out" + std::to_string(counter));
+  const fs::path e = dir / ("err" + std::to_string(counter++));
+  const std::string cmd = std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
+  Run r;
+  const int raw = std::system(cmd.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    m_path = fs::temp_directory_path() /
+             ("vox_cli_" + std::to_string(::getpid()) + "_" + std::to_string(s_n++));
+    fs::create_directories(m_path);
+  }
+  ~TempDir() { fs::remove_all(m_path); }
+  fs::path operator/(const std::string& s) const { return m_path / s; }
+  std::size_t file_count() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(m_path), {}));
+  }
+
+ private:
+  fs::path m_path;
+  static inline int s_n = 0;
+};
+
+void write_text(const fs::path& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary) << s;
+}
+
+int line_count(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+/// One error line naming `what`, non-zero exit, no output written.
+void expect_clean_failure(const std::string& input, const std::string& what) {
+  TempDir t;
+  const fs::path out = t / "scene.vol";
+  const Run r = vox("voxelize '" + input + "' --res 16 -o '" + out.string() + "'");
+  EXPECT_NE(r.status, 0) << input;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << "error does not name '" << what << "': " << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(t.file_count(), 0u) << "a temporary file was left behind";
+}
+
+TEST(CliBadInput, MissingPath) { expect_clean_failure("/nonexistent/mesh.obj", "/nonexistent/mesh.obj"); }
+
+TEST(CliBadInput, UnknownExtension) {
+  TempDir t;
+  write_text(t / "mesh.xyz", "1 2 3\n");
+  expect_clean_failure((t / "mesh.xyz").string(), "mesh.xyz");
+}
+
+TEST(CliBadInput, EmptyFile) {
+  TempDir t;
+  write_text(t / "empty.off", "");
+  expect_clean_failure((t / "empty.off").string(), "empty.off");
+}
+
+TEST(CliBadInput, TruncatedFile) {
+  TempDir t;
+  write_text(t / "cut.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n");
+  expect_clean_failure((t / "cut.off").string(), "cut.off");
+}
+
+TEST(CliBadInput, NanCoordinates) {
+  TempDir t;
+  write_text(t / "nan.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+  expect_clean_failure((t / "nan.obj").string(), "nan.obj");
+}
+
+TEST(CliBadInput, SharedBadMeshes) {
+  const fs::path dir = VOX_SHARED_MESHES;
+  if (!fs::exists(dir)) GTEST_SKIP() << "shared meshes not found at " << dir;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("bad_", 0) != 0) continue;
+    SCOPED_TRACE(name);
+    expect_clean_failure(e.path().string(), name);
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(CliBadInput, OpenMeshAcceptedWithExplicitOption) {
+  const fs::path mesh = fs::path(VOX_SHARED_MESHES) / "bad_open_cube_no_bottom.obj";
+  if (!fs::exists(mesh)) GTEST_SKIP() << "shared meshes not found";
+  TempDir t;
+  const Run r = vox("voxelize '" + mesh.string() + "' --res 16 --allow-open -o '" +
+                    (t / "s.vol").string() + "'");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("--allow-open"), std::string::npos) << "report must say what it did";
+  EXPECT_TRUE(fs::exists(t / "s.vol"));
+}
+
+TEST(CliBadInput, ImpossibleCamera) {
+  TempDir t;
+  const fs::path out = t / "p.ply";
+  for (const std::string cam : {"--ortho 0,0,0", "--ortho 1,nan,0", "--ortho 1,2",
+                                "--persp 0.4,0.42,0.35"}) {  // last: inside the far sphere
+    const Run r = vox("visible paper:two-spheres --res 24 " + cam + " -o '" + out.string() + "'");
+    EXPECT_NE(r.status, 0) << cam;
+    EXPECT_EQ(line_count(r.err), 1) << cam << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(CliBadInput, BadOptionValues) {
+  for (const std::string args :
+       {"visible paper:two-spheres --ortho 0,0,-1 --criterion nope",
+        "visible paper:two-spheres --ortho 0,0,-1 --rays 7",
+        "visible paper:two-spheres --ortho 0,0,-1 --normals tw:r=-1",
+        "visible paper:two-spheres", "check paper:none"}) {
+    const Run r = vox(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+}
+
+TEST(CliVoxelize, WritesVolumeThatReadsBack) {
+  TempDir t;
+  write_text(t / "box.off",
+             "OFF\n8 12 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n0 0 4\n4 0 4\n4 4 4\n0 4 4\n"
+             "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+             "3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
+  const Run r = vox("voxelize '" + (t / "box.off").string() + "' --voxel-size 0.5 -o '" +
+                    (t / "box.vol").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Scene s = read_vol(t / "box.vol");
+  ASSERT_EQ(s.objects.size(), 1u);
+  // Faces at 0 and 4 fall on voxel centres (h = 0.5 divides 4): 9^3 centres inside or on.
+  EXPECT_EQ(s.objects[0].voxels, 9u * 9u * 9u);
+}
+
+TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
+  TempDir t;
+  const fs::path out = t / "p.ply";
+  const Run r = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true -o '" +
+                    out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const PointsPly p = read_points_ply(out);
+  ASSERT_GT(p.points.size(), 100u);
+  std::size_t visible = 0;
+  for (std::size_t n = 0; n < p.points.size(); ++n) {
+    const auto& v = p.visibility[n];
+    const bool front = p.normals[n].z() > 0;  // viewer at +z
+    if (!front) EXPECT_EQ(v.state, PointState::BackFacing);
+    if (v.state == PointState::Visible) ++visible;
+    const bool has_blocker = v.blocker.i >= 0;
+    EXPECT_EQ(has_blocker,
+              v.state == PointState::OccludedInside || v.state == PointState::OccludedSurface);
+    const Vec3 w = p.spec.world(p.points.points[n]);
+    EXPECT_NEAR(w.x(), p.spec.origin.x() + p.spec.h * p.points.points[n].i, 1e-12);
+  }
+  EXPECT_GT(visible, 50u);
+  EXPECT_NE(r.out.find("visible"), std::string::npos);
+  // ASCII and binary files carry the same data.
+  const Run r2 = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true --ascii -o '" +
+                     (t / "a.ply").string() + "'");
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const PointsPly a = read_points_ply(t / "a.ply");
+  ASSERT_EQ(a.points.size(), p.points.size());
+  for (std::size_t n = 0; n < a.points.size(); ++n) {
+    EXPECT_EQ(a.points.points[n], p.points.points[n]);
+    EXPECT_EQ(a.visibility[n].state, p.visibility[n].state);
+    EXPECT_EQ(a.visibility[n].blocker, p.visibility[n].blocker);
+    EXPECT_EQ(a.normals[n], p.normals[n]);
+  }
+}
+
+TEST(CliCheck, ReportsEveryCheckAsJson) {
+  const Run r = vox("check paper:two-cuboids --res 20 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name : {"o6_connected", "s26_touches_inside", "s6_touches_inside",
+                           "separating(6)", "mr(26,6)", "mr(6,26)", "well_composed", "tunnels26"})
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  EXPECT_EQ(r.out.front(), '{');
+}
+
+}  // namespace
+}  // namespace vox
