@@ -1,0 +1,445 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The named surface-topology checks of DESIGN.md ("Surface-topology checks"), per object, in
+// index space. Z^3 − O is everything that is not a voxel of this object: other objects' voxels
+// and the (infinite) space beyond the grid.
+//
+// Everything is computed on the object's bounding box grown by one voxel on every side (the
+// box may stick out of the grid; voxels there are empty). That outer layer holds no voxel of O,
+// is 6-connected and touches all of Z^3 beyond the box, so every component of a set containing
+// Z^3 − O meets the box in exactly one component: counts on the box are counts on Z^3.
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "surface/local_topology.hpp"
+#include "vox/core/error.hpp"
+#include "vox/surface/surface.hpp"
+
+namespace vox {
+namespace {
+
+using detail::NbMask;
+
+constexpr std::uint8_t kInO = 1, kInS = 2, kInI = 4;
+constexpr std::uint8_t kOnBoxBoundary = 8;  ///< outermost layer of the box (never in O)
+
+std::string coord_str(Coord c) {
+  return "(" + std::to_string(c.i) + "," + std::to_string(c.j) + "," + std::to_string(c.k) + ")";
+}
+
+/// The object on its bounding box grown by one voxel; x-fastest like the grid, so ascending
+/// local indices are ascending global linear order.
+struct Box {
+  Coord base;  ///< global coordinate of local (0,0,0)
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<std::uint8_t> flags;   ///< kInO | kInS | kInI
+  std::vector<std::size_t> surface;  ///< local indices of S, ascending
+  std::size_t object_voxels = 0;
+  std::array<std::ptrdiff_t, 27> nb_delta{};  ///< local index offset of neighbourhood bit b
+
+  std::size_t idx(int i, int j, int k) const {
+    return static_cast<std::size_t>(i) +
+           static_cast<std::size_t>(nx) *
+               (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * k);
+  }
+  Coord local(std::size_t id) const {
+    const std::size_t sx = nx, sy = ny;
+    return {static_cast<int>(id % sx), static_cast<int>((id / sx) % sy),
+            static_cast<int>(id / (sx * sy))};
+  }
+  Coord global(std::size_t id) const { return local(id) + base; }
+  bool contains(Coord c) const {
+    return c.i >= 0 && c.j >= 0 && c.k >= 0 && c.i < nx && c.j < ny && c.k < nz;
+  }
+  /// 27-bit mask of the neighbourhood of an interior box voxel restricted to `flag`.
+  NbMask gather(std::size_t id, std::uint8_t flag) const {
+    NbMask m = 0;
+    for (int b = 0; b < 27; ++b)
+      if (b != detail::kCentreBit && (flags[id + nb_delta[b]] & flag)) m |= NbMask{1} << b;
+    return m;
+  }
+};
+
+Box make_box(const ClassifiedScene& cs, ObjectId object) {
+  const IdGrid& ids = cs.scene.ids;
+  const GridSpec& spec = ids.spec();
+  if (cs.labels.spec().dims != spec.dims || cs.labels.size() != ids.size())
+    throw InvalidInput("check_object: labels grid does not match the scene grid");
+  if (object == 0) throw InvalidInput("check_object: object id 0 is the empty label");
+  Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+  std::size_t count = 0;
+  for (int k = 0; k < spec.dims[2]; ++k)
+    for (int j = 0; j < spec.dims[1]; ++j)
+      for (int i = 0; i < spec.dims[0]; ++i)
+        if (ids.at({i, j, k}) == object) {
+          ++count;
+          lo = {std::min(lo.i, i), std::min(lo.j, j), std::min(lo.k, k)};
+          hi = {std::max(hi.i, i), std::max(hi.j, j), std::max(hi.k, k)};
+        }
+  if (count == 0)
+    throw InvalidInput("check_object: object " + std::to_string(object) + " has no voxels");
+
+  Box box;
+  box.base = lo - Coord{1, 1, 1};
+  box.nx = hi.i - lo.i + 3;
+  box.ny = hi.j - lo.j + 3;
+  box.nz = hi.k - lo.k + 3;
+  box.object_voxels = count;
+  box.flags.assign(static_cast<std::size_t>(box.nx) * box.ny * box.nz, 0);
+  for (int k = lo.k; k <= hi.k; ++k)
+    for (int j = lo.j; j <= hi.j; ++j)
+      for (int i = lo.i; i <= hi.i; ++i) {
+        const Coord c{i, j, k};
+        if (ids.at(c) != object) continue;
+        const Label l = cs.labels.at(c);
+        if (l == Label::Empty)
+          throw InvalidInput("check_object: voxel " + coord_str(c) + " of object " +
+                             std::to_string(object) + " is labelled empty (classify first)");
+        const Coord q = c - box.base;
+        box.flags[box.idx(q.i, q.j, q.k)] = kInO | (l == Label::Surface ? kInS : kInI);
+      }
+  for (int k = 0; k < box.nz; ++k)
+    for (int j = 0; j < box.ny; ++j)
+      for (int i = 0; i < box.nx; ++i)
+        if (i == 0 || j == 0 || k == 0 || i == box.nx - 1 || j == box.ny - 1 || k == box.nz - 1)
+          box.flags[box.idx(i, j, k)] |= kOnBoxBoundary;
+  for (std::size_t id = 0; id < box.flags.size(); ++id)
+    if (box.flags[id] & kInS) box.surface.push_back(id);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        box.nb_delta[detail::nb_bit(dx, dy, dz)] =
+            dx +
+            static_cast<std::ptrdiff_t>(box.nx) * (dy + static_cast<std::ptrdiff_t>(box.ny) * dz);
+  return box;
+}
+
+CheckResult make_result(std::string name, std::size_t tested, std::size_t failed,
+                        std::vector<Coord> examples, std::string detail) {
+  CheckResult r;
+  r.name = std::move(name);
+  r.tested = tested;
+  r.failed = failed;
+  r.pass = failed == 0;
+  r.fraction =
+      tested == 0 ? 1.0 : static_cast<double>(tested - failed) / static_cast<double>(tested);
+  r.examples = std::move(examples);
+  r.detail = std::move(detail);
+  return r;
+}
+
+/// Result of a per-surface-point check from its pass flags (one per entry of box.surface).
+CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8_t>& ok,
+                  std::size_t max_examples, const std::string& what) {
+  std::size_t failed = 0;
+  std::vector<Coord> examples;
+  for (std::size_t s = 0; s < ok.size(); ++s) {
+    if (ok[s]) continue;
+    ++failed;
+    if (examples.size() < max_examples) examples.push_back(box.global(box.surface[s]));
+  }
+  std::string detail =
+      std::to_string(failed) + " of " + std::to_string(ok.size()) + " surface points " + what;
+  return make_result(std::move(name), ok.size(), failed, std::move(examples), std::move(detail));
+}
+
+/// α-components of the box voxels with (flags & mask) == want; label −1 elsewhere.
+int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Connectivity alpha,
+                     std::vector<std::int32_t>& label) {
+  const int n = neighbour_count(alpha);
+  std::array<std::ptrdiff_t, 26> delta{};
+  for (int q = 0; q < n; ++q) {
+    const Coord o = kOffsets26[q];
+    delta[q] = box.nb_delta[detail::nb_bit(o.i, o.j, o.k)];
+  }
+  label.assign(box.flags.size(), -1);
+  std::vector<std::size_t> stack;
+  int comps = 0;
+  auto visit = [&](std::size_t nid, int comp) {
+    if (label[nid] >= 0 || (box.flags[nid] & mask) != want) return;
+    label[nid] = comp;
+    stack.push_back(nid);
+  };
+  for (std::size_t seed = 0; seed < box.flags.size(); ++seed) {
+    if (label[seed] >= 0 || (box.flags[seed] & mask) != want) continue;
+    label[seed] = comps;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const std::size_t cur = stack.back();
+      stack.pop_back();
+      if (box.flags[cur] & kOnBoxBoundary) {  // neighbours may leave the box: check them
+        const Coord c = box.local(cur);
+        for (int q = 0; q < n; ++q) {
+          const Coord d = c + kOffsets26[q];
+          if (box.contains(d)) visit(box.idx(d.i, d.j, d.k), comps);
+        }
+      } else {
+        for (int q = 0; q < n; ++q) visit(cur + delta[q], comps);
+      }
+    }
+    ++comps;
+  }
+  return comps;
+}
+
+CheckResult check_o6_connected(const Box& box, std::size_t max_examples) {
+  std::vector<std::int32_t> label;
+  const int comps = label_components(box, kInO, kInO, Connectivity::Six, label);
+  std::vector<std::size_t> sizes(comps, 0);
+  for (std::int32_t l : label)
+    if (l >= 0) ++sizes[l];
+  // Failing voxels: those outside the largest component (the earliest one on ties).
+  const int largest =
+      static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+  std::vector<Coord> examples;
+  for (std::size_t id = 0; id < label.size() && examples.size() < max_examples; ++id)
+    if (label[id] >= 0 && label[id] != largest) examples.push_back(box.global(id));
+  CheckResult r =
+      make_result("o6_connected", box.object_voxels, box.object_voxels - sizes[largest],
+                  std::move(examples), "O has " + std::to_string(comps) + " 6-components");
+  return r;
+}
+
+/// Global Rosenfeld thin separation: Z^3 − S has exactly two α-components and every p ∈ S is
+/// α-adjacent to both. Failing points: p ∈ S that are α-adjacent to a number of components of
+/// Z^3 − S other than two (with exactly two components: not adjacent to both). pass iff there
+/// are exactly two components and no point fails.
+CheckResult check_separating(const Box& box, Connectivity alpha, std::size_t max_examples) {
+  std::vector<std::int32_t> label;
+  const int comps = label_components(box, kInS, 0, alpha, label);
+  const int n = neighbour_count(alpha);
+  std::array<std::ptrdiff_t, 26> delta{};
+  for (int q = 0; q < n; ++q) {
+    const Coord o = kOffsets26[q];
+    delta[q] = o.i + static_cast<std::ptrdiff_t>(box.nx) *
+                         (o.j + static_cast<std::ptrdiff_t>(box.ny) * o.k);
+  }
+  std::vector<std::uint8_t> ok(box.surface.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ok.size(), 512),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                        std::int32_t seen[2] = {-1, -1};
+                        int distinct = 0;
+                        for (int q = 0; q < n && distinct <= 2; ++q) {
+                          const std::int32_t l = label[box.surface[s] + delta[q]];
+                          if (l < 0 || l == seen[0] || l == seen[1]) continue;
+                          if (distinct < 2) seen[distinct] = l;
+                          ++distinct;
+                        }
+                        ok[s] = distinct == 2;
+                      }
+                    });
+  const std::string a = std::to_string(n);
+  CheckResult r = tally("separating(" + a + ")", box, ok, max_examples,
+                        "not " + a + "-adjacent to exactly two components");
+  r.detail = "Z^3-S has " + std::to_string(comps) + " " + a + "-components; " + r.detail;
+  r.pass = r.pass && comps == 2;
+  return r;
+}
+
+/// Critical configurations (Latecki's well-composedness) of the set `flag`: in each 2×2 square
+/// of the three orientations the two checkerboards, in each 2×2×2 cube exactly two antipodal
+/// voxels in the set or exactly two antipodal voxels out of it. Windows: the three squares and the
+/// cube whose min corner lies in [lo−1, hi]^3 (bbox of O): every window that meets O.
+CheckResult check_well_composed(const Box& box, std::uint8_t flag, std::string name,
+                                std::size_t max_examples) {
+  const int cx = box.nx - 1, cy = box.ny - 1, cz = box.nz - 1;  // corners per axis
+  std::vector<std::size_t> slice_failed(cz, 0);
+  std::vector<std::vector<Coord>> slice_examples(cz);
+  const std::size_t sx = box.nx, sxy = static_cast<std::size_t>(box.nx) * box.ny;
+  tbb::parallel_for(0, cz, [&](int k) {
+    for (int j = 0; j < cy; ++j)
+      for (int i = 0; i < cx; ++i) {
+        const std::size_t id = box.idx(i, j, k);
+        bool v[8];
+        int in = 0;
+        for (int b = 0; b < 8; ++b) {
+          v[b] = box.flags[id + (b & 1) + ((b >> 1) & 1) * sx + ((b >> 2) & 1) * sxy] & flag;
+          in += v[b];
+        }
+        auto checker = [&](int a, int b, int c, int d) {  // a,d and b,c diagonal
+          return (v[a] && v[d] && !v[b] && !v[c]) || (v[b] && v[c] && !v[a] && !v[d]);
+        };
+        int critical = checker(0, 1, 2, 3) + checker(0, 1, 4, 5) + checker(0, 2, 4, 6);
+        if (in == 2 || in == 6) {
+          const bool want = in == 2;  // the two odd voxels
+          for (int b = 0; b < 4; ++b)
+            if (v[b] == want && v[7 - b] == want) ++critical;
+        }
+        if (critical) {
+          slice_failed[k] += critical;
+          if (slice_examples[k].size() < max_examples)
+            slice_examples[k].push_back(Coord{i, j, k} + box.base);
+        }
+      }
+  });
+  std::size_t failed = 0;
+  std::vector<Coord> examples;
+  for (int k = 0; k < cz; ++k) {
+    failed += slice_failed[k];
+    for (Coord c : slice_examples[k])
+      if (examples.size() < max_examples) examples.push_back(c);
+  }
+  const std::size_t tested = 4 * static_cast<std::size_t>(cx) * cy * cz;
+  return make_result(std::move(name), tested, failed, std::move(examples),
+                     std::to_string(failed) + " critical configurations");
+}
+
+/// tunnels26: unordered pairs (a, b) of points of Z^3 − O that are 26- but not 6-adjacent and
+/// that no 6-path of points of Z^3 − O joins inside the box spanned by a and b. Edge pairs (two
+/// coordinates differ): the two other voxels of their 2×2 square are both in O. Corner pairs:
+/// no 6-path from a to b inside their 2×2×2 cube (equivalently no monotone one). A 26-connected
+/// ray steps across O there (the paper's Fig. 2(a)); every O voxel of the window is 6-adjacent to
+/// a or b, hence a surface point, so the step never visits I. Counting these steps is the same as
+/// flooding Z^3 − I with 26-steps and counting the steps that cross O. Examples: a, the earlier
+/// voxel of the pair in linear order.
+CheckResult check_tunnels26(const Box& box, std::size_t max_examples) {
+  std::vector<Coord> forward;  // non-6 offsets with first nonzero of (k, j, i) positive
+  for (int q = 6; q < 26; ++q) {
+    const Coord o = kOffsets26[q];
+    if (o.k > 0 || (o.k == 0 && (o.j > 0 || (o.j == 0 && o.i > 0)))) forward.push_back(o);
+  }
+  auto in_o = [&](Coord c) {
+    return box.contains(c) && (box.flags[box.idx(c.i, c.j, c.k)] & kInO);
+  };
+  std::vector<std::size_t> slice_failed(box.nz, 0), slice_tested(box.nz, 0);
+  std::vector<std::vector<Coord>> slice_examples(box.nz);
+  tbb::parallel_for(0, box.nz, [&](int k) {
+    for (int j = 0; j < box.ny; ++j)
+      for (int i = 0; i < box.nx; ++i) {
+        const Coord a{i, j, k};
+        if (in_o(a)) continue;
+        for (Coord d : forward) {
+          const Coord b = a + d;
+          if (!box.contains(b) || in_o(b)) continue;
+          ++slice_tested[k];
+          Coord unit[3];  // a's neighbours towards b along each axis
+          int axes = 0;
+          for (int ax = 0; ax < 3; ++ax) {
+            if (d[ax] == 0) continue;
+            Coord u = a;
+            u[ax] += d[ax];
+            unit[axes++] = u;
+          }
+          bool tunnel;
+          if (axes == 2) {
+            tunnel = in_o(unit[0]) && in_o(unit[1]);
+          } else {
+            // 6-path a → u_s → a + e_s + e_t → b exists iff some u_s and some w_t (t ≠ s) are
+            // free, where w_t = b − e_t.
+            tunnel = true;
+            for (int s = 0; s < 3 && tunnel; ++s) {
+              if (in_o(unit[s])) continue;
+              for (int t = 0; t < 3 && tunnel; ++t)
+                if (t != s && !in_o(b - (unit[t] - a))) tunnel = false;
+            }
+          }
+          if (tunnel) {
+            ++slice_failed[k];
+            if (slice_examples[k].size() < max_examples) slice_examples[k].push_back(a + box.base);
+          }
+        }
+      }
+  });
+  std::size_t failed = 0, tested = 0;
+  std::vector<Coord> examples;
+  for (int k = 0; k < box.nz; ++k) {
+    failed += slice_failed[k];
+    tested += slice_tested[k];
+    for (Coord c : slice_examples[k])
+      if (examples.size() < max_examples) examples.push_back(c);
+  }
+  return make_result("tunnels26", tested, failed, std::move(examples),
+                     std::to_string(failed) + " 26-steps cross O");
+}
+
+/// Everything local to one surface point, computed in one parallel pass.
+struct PointEval {
+  enum : std::uint8_t { S26 = 1, S6 = 2, Mr26 = 4, Mr6 = 8, Simple26 = 16, Simple6 = 32 };
+  std::uint8_t ok = 0;
+  detail::MbaClass mba26 = detail::MbaClass::Interior, mba6 = detail::MbaClass::Interior;
+};
+
+CheckResult mba_result(std::string name, const Box& box, const std::vector<PointEval>& eval,
+                       bool pair26, std::size_t max_examples) {
+  std::array<std::size_t, detail::kMbaClassCount> counts{};
+  std::vector<std::uint8_t> ok(eval.size());
+  for (std::size_t s = 0; s < eval.size(); ++s) {
+    const detail::MbaClass c = pair26 ? eval[s].mba26 : eval[s].mba6;
+    ++counts[static_cast<int>(c)];
+    ok[s] = c == detail::MbaClass::Surface;
+  }
+  CheckResult r = tally(std::move(name), box, ok, max_examples, "are not of class surface");
+  for (int c = 0; c < detail::kMbaClassCount; ++c)
+    if (counts[c])
+      r.histogram[detail::mba_class_cname(static_cast<detail::MbaClass>(c))] = counts[c];
+  return r;
+}
+
+}  // namespace
+
+std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
+                                      const CheckOptions& options) {
+  const std::size_t max_examples = static_cast<std::size_t>(std::max(0, options.max_examples));
+  const Box box = make_box(scene, object);
+  const auto& t = detail::nb_tables();
+
+  std::vector<PointEval> eval(box.surface.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, eval.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                        const std::size_t id = box.surface[s];
+                        const NbMask O = box.gather(id, kInO), S = box.gather(id, kInS),
+                                     I = box.gather(id, kInI);
+                        const NbMask Sbar = ~S & t.n26;
+                        PointEval& e = eval[s];
+                        if (I & t.n26) e.ok |= PointEval::S26;
+                        if (I & t.n6) e.ok |= PointEval::S6;
+                        if (detail::is_mr_surface_point(S, Connectivity::TwentySix))
+                          e.ok |= PointEval::Mr26;
+                        if (detail::is_mr_surface_point(S, Connectivity::Six))
+                          e.ok |= PointEval::Mr6;
+                        if (detail::is_simple(O, Connectivity::TwentySix))
+                          e.ok |= PointEval::Simple26;
+                        if (detail::is_simple(O, Connectivity::Six)) e.ok |= PointEval::Simple6;
+                        e.mba26 = detail::mba_class(detail::t26(S), detail::t6(Sbar));
+                        e.mba6 = detail::mba_class(detail::t6(S), detail::t26(Sbar));
+                      }
+                    });
+  auto flag = [&](std::uint8_t bit) {
+    std::vector<std::uint8_t> ok(eval.size());
+    for (std::size_t s = 0; s < eval.size(); ++s) ok[s] = (eval[s].ok & bit) != 0;
+    return ok;
+  };
+
+  std::vector<CheckResult> out;
+  out.push_back(check_o6_connected(box, max_examples));
+  out.push_back(tally("s26_touches_inside", box, flag(PointEval::S26), max_examples,
+                      "have no 26-neighbour in I"));
+  out.push_back(tally("s6_touches_inside", box, flag(PointEval::S6), max_examples,
+                      "have no 6-neighbour in I"));
+  out.push_back(check_separating(box, Connectivity::Six, max_examples));
+  out.push_back(check_separating(box, Connectivity::TwentySix, max_examples));
+  out.push_back(tally("mr(26,6)", box, flag(PointEval::Mr26), max_examples, "fail"));
+  out.push_back(tally("mr(6,26)", box, flag(PointEval::Mr6), max_examples, "fail"));
+  out.push_back(mba_result("mba_class(26,6)", box, eval, true, max_examples));
+  out.push_back(mba_result("mba_class(6,26)", box, eval, false, max_examples));
+  // simple(κ,λ) is informational: pass means every surface point is simple for X = O.
+  out.push_back(
+      tally("simple(26,6)", box, flag(PointEval::Simple26), max_examples, "are not simple"));
+  out.push_back(
+      tally("simple(6,26)", box, flag(PointEval::Simple6), max_examples, "are not simple"));
+  out.push_back(check_well_composed(box, kInO, "well_composed(O)", max_examples));
+  out.push_back(check_well_composed(box, kInI, "well_composed(I)", max_examples));
+  out.push_back(check_tunnels26(box, max_examples));
+  return out;
+}
+
+}  // namespace vox
