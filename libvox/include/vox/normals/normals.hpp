@@ -58,12 +58,85 @@ struct NormalSpec {
 /// points q (not in p's object) of the window: N = normalize(Σ w(|q−p|)(q−p)/|q−p|); a zero
 /// sum falls back to the nearest-empty 6-neighbour direction (documented; never NaN).
 /// `true` requires geometry (InvalidInput otherwise). Parallel (TBB), deterministic.
+///
+/// Details (index space; "empty for p" = not a voxel of p's object, out-of-grid included):
+/// - tw/zh: each window term w·(q−p)/|q−p| is rounded to a multiple of 2^-40 and summed in
+///   64-bit integers, so the sum is exact, independent of order and thread count, exactly
+///   symmetric in symmetric configurations, and "zero" is an exact test.
+/// - Fallback (tw, zh, cd, pca orientation) when that sum is exactly zero, in this order:
+///   the sum of the unit directions to the empty 6-neighbours; if that is zero too (e.g. a
+///   one-voxel-thick plate), the first empty 6-neighbour direction in the order +z, −z, +y,
+///   −y, +x, −x; if p has no empty 6-neighbour, (0, 0, 1). Counted in NormalStats::fallbacks.
+/// - pca:r: object points of p's object (p included) in the ball |q−p| ≤ r; the eigenvector of
+///   the smallest eigenvalue of their covariance (moments summed exactly in integers), oriented
+///   by the sign of its dot product with the tw vector of the same ball (w=one), or with the
+///   fallback direction when that product is zero. When the smallest eigenvalue is not simple
+///   (λ1 − λ0 ≤ 1e-12·Σ|λ|, e.g. a lone voxel) the plane is undetermined: the tw vector of that
+///   ball is used instead (a fallback).
+/// - cd:r: central differences (χ(p−e_a) − χ(p+e_a)) of p's object's indicator χ smoothed by a
+///   Gaussian (σ = r/2, truncated to the cube of radius r, normalized).
+/// - true: TrueNormals below, world position of each voxel centre.
 std::vector<Vec3> estimate_normals(const ClassifiedScene& scene, const SurfacePoints& points,
                                    const NormalSpec& spec, const SceneGeometry* geometry = nullptr);
 
+/// What estimate_normals did besides the vectors.
+struct NormalStats {
+  std::size_t points = 0;
+  std::size_t fallbacks = 0;  ///< points whose estimator sum was exactly zero (see above)
+};
+/// estimate_normals, also filling `stats` (may be null).
+std::vector<Vec3> estimate_normals(const ClassifiedScene& scene, const SurfacePoints& points,
+                                   const NormalSpec& spec, const SceneGeometry* geometry,
+                                   NormalStats* stats);
+
+/// The unnormalized `tw` sum Σ w(|q−p|)(q−p)/|q−p| over empty points q of the window (the
+/// fast path's exact fixed-point sum, converted to double). \pre spec.kind is tw.
+Vec3 tw_sum(const ClassifiedScene& scene, Coord p, const NormalSpec& spec);
+
 /// The same `tw` vector summed the other way: −Σ w(|q−p|)(q−p)/|q−p| over object points q
-/// in the window (equal in a symmetric window; a unit test). Slow path, for tests.
+/// in the window (equal in a symmetric window; a unit test). Slow path, for tests: plain
+/// double arithmetic, no precomputed table, so it is an independent oracle of tw_sum.
 Vec3 tw_object_sum(const ClassifiedScene& scene, Coord p, const NormalSpec& spec);
+
+/// `true` normals (DESIGN.md, Normals) of a scene's solids, world space. The constructor
+/// copies the solids and, per mesh solid, builds a CGAL AABB tree (with accelerated distance
+/// queries) and the unit face normals and angle-weighted pseudo-normals (Bærentzen–Aanæs):
+/// vertex = normalize(Σ_f angle_f(v)·n_f) over incident faces, edge = normalize(Σ n_f) over
+/// the (two) incident faces. Cost O(F log F) per mesh.
+///
+/// Query: the closest point on the mesh; if it lies within ε = 1e-9 × (mesh bounding-box
+/// diagonal) of an edge line of its face it is on that edge (of two edges: on their vertex),
+/// and the edge's (vertex's) pseudo-normal is used, else the face normal. Several closest
+/// features (distances within 1e-10 × diagonal of the minimum, closest points at least
+/// 1e-4 × diagonal apart; e.g. a point inside a box on the bisector of an edge) are averaged:
+/// normalize(Σ of their distinct normals), as Primitive::normal does for a box. Primitives use
+/// Primitive::normal. Thread safety: every const member is safe to call concurrently.
+class TrueNormals {
+ public:
+  explicit TrueNormals(const SceneGeometry& geometry);
+  ~TrueNormals();
+  TrueNormals(TrueNormals&&) noexcept;
+  TrueNormals& operator=(TrueNormals&&) noexcept;
+
+  enum class Feature { Analytic, Face, Edge, Vertex };
+  struct Query {
+    Vec3 normal = Vec3::Zero();    ///< outward unit normal
+    Vec3 closest = Vec3::Zero();   ///< closest mesh point (Analytic: the query point itself)
+    double distance = 0.0;         ///< |closest − p| (Analytic: 0)
+    Feature feature = Feature::Analytic;  ///< of the nearest feature (first in face order)
+    int ties = 1;                  ///< distinct closest features averaged
+  };
+  /// Normal of solid `solid` (an index into geometry.solids) at world point p_ws.
+  Query query(int solid, const Vec3& p_ws) const;
+  Vec3 normal(int solid, const Vec3& p_ws) const { return query(solid, p_ws).normal; }
+  /// One normal per point at the world position of its voxel centre (parallel, deterministic).
+  /// \throws InvalidInput "normals 'true' need the source mesh or primitive of object N".
+  std::vector<Vec3> normals(const ClassifiedScene& scene, const SurfacePoints& points) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
 
 /// Angular error statistics in degrees.
 struct AngularError {

@@ -1,0 +1,322 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `true` normals (DESIGN.md, Normals): closest point on the object's own mesh through a CGAL
+// AABB tree, with angle-weighted pseudo-normals on edges and vertices (Bærentzen & Aanæs,
+// "Signed distance computation using the angle weighted pseudonormal", TVCG 2005), or the
+// analytic gradient of a primitive. The only CGAL translation unit of the normals module.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "detail/cgal_types.hpp"
+#include "vox/core/error.hpp"
+#include "vox/normals/normals.hpp"
+
+namespace vox {
+
+namespace {
+
+using detail::K;
+using detail::TriangleList;
+using detail::TriangleTree;
+
+/// Closest point on triangle abc to p with its barycentric coordinates (Ericson, Real-Time
+/// Collision Detection, Sect. 5.1.5): point = l[0]·a + l[1]·b + l[2]·c.
+struct TriangleClosest {
+  Vec3 point;
+  std::array<double, 3> l;
+};
+
+TriangleClosest closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {a, {1, 0, 0}};
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {b, {0, 1, 0}};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return {a + v * ab, {1 - v, v, 0}};
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {c, {0, 0, 1}};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return {a + w * ac, {1 - w, 0, w}};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {b + w * (c - b), {0, 1 - w, w}};
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {a + ab * v + ac * w, {1 - v - w, v, w}};
+}
+
+/// One mesh solid: its non-degenerate triangles in an AABB tree, and the pseudo-normals.
+struct MeshSolid {
+  std::vector<Vec3> V;
+  std::vector<std::array<int, 3>> F;
+  std::vector<std::size_t> tri_face;           ///< tree triangle → face of F
+  std::vector<std::array<double, 3>> heights;  ///< per face: distance of vertex i to edge i
+  std::vector<Vec3> face_n, vertex_n, edge_n;
+  std::vector<std::array<int, 3>> face_edge;  ///< per face: edge opposite vertex i
+  double eps = 0;                             ///< on-edge tolerance (1e-9 × bounding-box diagonal)
+  double tie_distance = 0;                    ///< 1e-10 × diagonal
+  double tie_separation = 0;                  ///< 1e-4 × diagonal
+  TriangleList triangles;
+  std::unique_ptr<TriangleTree> tree;
+
+  MeshSolid(const TriangleMesh& m, const std::string& name);
+};
+
+MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name) {
+  const std::string who = "normals 'true': mesh '" + name + "'";
+  if (m.V.cols() != 3 || m.F.cols() != 3 || m.F.rows() == 0)
+    throw InvalidInput(who + " has no faces or is not #V×3 / #F×3");
+  V.resize(m.num_vertices());
+  for (std::size_t v = 0; v < V.size(); ++v) {
+    V[v] = m.V.row(static_cast<Eigen::Index>(v)).transpose();
+    if (!V[v].allFinite())
+      throw InvalidInput(who + " has a non-finite vertex " + std::to_string(v));
+  }
+  F.resize(m.num_faces());
+  for (std::size_t f = 0; f < F.size(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int v = m.F(static_cast<Eigen::Index>(f), i);
+      if (v < 0 || static_cast<std::size_t>(v) >= V.size())
+        throw InvalidInput(who + ": face " + std::to_string(f) + " has vertex index " +
+                           std::to_string(v) + " out of range");
+      F[f][i] = v;
+    }
+
+  Eigen::AlignedBox3d box;
+  for (const Vec3& v : V) box.extend(v);
+  eps = 1e-9 * box.diagonal().norm();
+  tie_distance = 1e-10 * box.diagonal().norm();
+  tie_separation = 1e-4 * box.diagonal().norm();
+
+  // Face normals, heights, edges.
+  face_n.assign(F.size(), Vec3::Zero());
+  heights.assign(F.size(), {0, 0, 0});
+  face_edge.assign(F.size(), {-1, -1, -1});
+  std::map<std::pair<int, int>, int> edge_id;
+  std::vector<Vec3> edge_sum;
+  vertex_n.assign(V.size(), Vec3::Zero());
+  std::vector<Vec3> vertex_first(V.size(), Vec3::Zero());
+  for (std::size_t f = 0; f < F.size(); ++f) {
+    const Vec3 &a = V[F[f][0]], &b = V[F[f][1]], &c = V[F[f][2]];
+    const Vec3 cr = (b - a).cross(c - a);
+    const double area2 = cr.norm();
+    const Vec3 n = area2 > 0 ? Vec3(cr / area2) : Vec3::Zero();
+    face_n[f] = n;
+    for (int i = 0; i < 3; ++i) {
+      const int u = F[f][(i + 1) % 3], w = F[f][(i + 2) % 3];
+      const double len = (V[w] - V[u]).norm();
+      heights[f][i] = len > 0 ? area2 / len : 0.0;
+      const auto key = std::minmax(u, w);
+      auto [it, inserted] = edge_id.emplace(key, static_cast<int>(edge_sum.size()));
+      if (inserted) edge_sum.push_back(Vec3::Zero());
+      face_edge[f][i] = it->second;
+      edge_sum[it->second] += n;
+      // Angle of the face at vertex i (Bærentzen–Aanæs weight).
+      const Vec3 e1 = V[u] - V[F[f][i]], e2 = V[w] - V[F[f][i]];
+      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+      vertex_n[F[f][i]] += angle * n;
+      if (vertex_first[F[f][i]] == Vec3::Zero()) vertex_first[F[f][i]] = n;
+    }
+    if (area2 > 0) {
+      triangles.emplace_back(detail::to_point(a), detail::to_point(b), detail::to_point(c));
+      tri_face.push_back(f);
+    }
+  }
+  if (triangles.empty()) throw InvalidInput(who + " has only degenerate faces");
+  for (std::size_t v = 0; v < V.size(); ++v) {
+    const double len = vertex_n[v].norm();
+    vertex_n[v] = len > 0 ? Vec3(vertex_n[v] / len) : vertex_first[v];
+  }
+  edge_n.resize(edge_sum.size());
+  for (std::size_t e = 0; e < edge_sum.size(); ++e) {
+    const double len = edge_sum[e].norm();
+    edge_n[e] = len > 0 ? Vec3(edge_sum[e] / len) : Vec3::Zero();
+  }
+  tree = std::make_unique<TriangleTree>(triangles.begin(), triangles.end());
+  tree->build();
+  tree->accelerate_distance_queries();  // built now, so concurrent const queries are safe
+}
+
+struct Solid {
+  std::optional<Primitive> primitive;
+  std::unique_ptr<MeshSolid> mesh;
+};
+
+}  // namespace
+
+struct TrueNormals::Impl {
+  std::vector<Solid> solids;
+  std::vector<int> solid_of;
+  std::vector<std::string> names;
+};
+
+TrueNormals::TrueNormals(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl>()) {
+  m_impl->solid_of = geometry.solid_of;
+  for (const SceneInput& in : geometry.solids) {
+    Solid s;
+    if (const auto* prim = std::get_if<Primitive>(&in.solid))
+      s.primitive = *prim;
+    else
+      s.mesh = std::make_unique<MeshSolid>(std::get<TriangleMesh>(in.solid), in.name);
+    m_impl->solids.push_back(std::move(s));
+    m_impl->names.push_back(in.name);
+  }
+  for (std::size_t id = 0; id < geometry.solid_of.size(); ++id)
+    if (geometry.solid_of[id] >= static_cast<int>(geometry.solids.size()))
+      throw InvalidInput("normals 'true': object " + std::to_string(id) + " refers to solid " +
+                         std::to_string(geometry.solid_of[id]) + " of " +
+                         std::to_string(geometry.solids.size()));
+}
+
+TrueNormals::~TrueNormals() = default;
+TrueNormals::TrueNormals(TrueNormals&&) noexcept = default;
+TrueNormals& TrueNormals::operator=(TrueNormals&&) noexcept = default;
+
+TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
+  if (solid < 0 || solid >= static_cast<int>(m_impl->solids.size()))
+    throw InvalidInput("normals 'true': no solid " + std::to_string(solid));
+  const Solid& s = m_impl->solids[solid];
+  Query q;
+  if (s.primitive) {
+    q.normal = s.primitive->normal(p_ws);
+    q.closest = p_ws;
+    return q;
+  }
+  const MeshSolid& m = *s.mesh;
+  const detail::Point3 pt = detail::to_point(p_ws);
+  const auto hit = m.tree->closest_point_and_primitive(pt);
+  const double d = std::sqrt(CGAL::squared_distance(pt, hit.first));
+
+  // Every triangle that may be as close (within ε), in face order, for ties.
+  const double h = d + 2 * m.eps;
+  const K::Iso_cuboid_3 box(detail::Point3(p_ws.x() - h, p_ws.y() - h, p_ws.z() - h),
+                            detail::Point3(p_ws.x() + h, p_ws.y() + h, p_ws.z() + h));
+  std::vector<TriangleTree::Primitive_id> ids;
+  m.tree->all_intersected_primitives(box, std::back_inserter(ids));
+  std::vector<std::size_t> tris;
+  tris.reserve(ids.size() + 1);
+  for (const auto& id : ids)
+    tris.push_back(static_cast<std::size_t>(std::distance(m.triangles.cbegin(), id)));
+  tris.push_back(static_cast<std::size_t>(std::distance(m.triangles.cbegin(), hit.second)));
+  std::sort(tris.begin(), tris.end());
+  tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
+
+  struct Candidate {
+    std::size_t face;
+    TriangleClosest c;
+    double dist;
+  };
+  std::vector<Candidate> cands;
+  double dmin = std::numeric_limits<double>::infinity();
+  for (std::size_t t : tris) {
+    const std::size_t f = m.tri_face[t];
+    const auto c = closest_on_triangle(p_ws, m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]);
+    const double dist = (c.point - p_ws).norm();
+    dmin = std::min(dmin, dist);
+    cands.push_back({f, c, dist});
+  }
+
+  // Closest features: the nearest candidate, plus every candidate as near (within
+  // tie_distance) whose closest point is elsewhere (at least tie_separation from each one
+  // already taken). Without the separation a point near an edge would also "tie" with that
+  // edge, whose distance exceeds the face's only quadratically. Order: distance, then face.
+  std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) {
+    return a.dist != b.dist ? a.dist < b.dist : a.face < b.face;
+  });
+  std::vector<std::pair<Feature, int>> features;
+  std::vector<Vec3> taken;
+  Vec3 sum = Vec3::Zero();
+  for (const Candidate& c : cands) {
+    if (c.dist > dmin + m.tie_distance) break;
+    bool separate = true;
+    for (const Vec3& t : taken) separate = separate && (c.c.point - t).norm() >= m.tie_separation;
+    if (!separate) continue;
+    taken.push_back(c.c.point);
+    std::array<bool, 3> near{};
+    int count = 0;
+    for (int i = 0; i < 3; ++i) {
+      near[i] = c.c.l[i] * m.heights[c.face][i] <= m.eps;
+      count += near[i];
+    }
+    std::pair<Feature, int> feat;
+    Vec3 n;
+    if (count == 0) {
+      feat = {Feature::Face, static_cast<int>(c.face)};
+      n = m.face_n[c.face];
+    } else if (count == 1) {
+      const int i = near[0] ? 0 : (near[1] ? 1 : 2);
+      const int e = m.face_edge[c.face][i];
+      feat = {Feature::Edge, e};
+      n = m.edge_n[e];
+    } else {
+      int i = 0;  // the vertex whose opposite edge is not near (or the largest coordinate)
+      if (count == 2)
+        i = !near[0] ? 0 : (!near[1] ? 1 : 2);
+      else
+        i = static_cast<int>(std::max_element(c.c.l.begin(), c.c.l.end()) - c.c.l.begin());
+      const int v = m.F[c.face][i];
+      feat = {Feature::Vertex, v};
+      n = m.vertex_n[v];
+    }
+    if (std::find(features.begin(), features.end(), feat) != features.end()) continue;
+    if (features.empty()) {
+      q.normal = n;
+      q.closest = c.c.point;
+      q.distance = c.dist;
+      q.feature = feat.first;
+    }
+    features.push_back(feat);
+    sum += n;
+  }
+  q.ties = static_cast<int>(features.size());
+  if (features.size() > 1 && sum.norm() > 0) q.normal = sum.normalized();
+  return q;
+}
+
+std::vector<Vec3> TrueNormals::normals(const ClassifiedScene& scene,
+                                       const SurfacePoints& points) const {
+  if (points.objects.size() != points.points.size())
+    throw InvalidInput("normals 'true': " + std::to_string(points.points.size()) + " points but " +
+                       std::to_string(points.objects.size()) + " object ids");
+  const auto& solid_of = m_impl->solid_of;
+  std::vector<bool> checked(65536, false);
+  for (ObjectId id : points.objects) {
+    if (checked[id]) continue;
+    checked[id] = true;
+    if (id >= solid_of.size() || solid_of[id] < 0)
+      throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
+                         std::to_string(id));
+  }
+  const GridSpec& spec = scene.spec();
+  std::vector<Vec3> out(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t n = r.begin(); n != r.end(); ++n)
+                        out[n] = normal(solid_of[points.objects[n]], spec.world(points.points[n]));
+                    });
+  return out;
+}
+
+}  // namespace vox
