@@ -2,6 +2,7 @@
 // Discrete normal estimators: exact symmetry fixtures, the two forms of the tw sum, error
 // trends on analytic balls, spec text forms, angular error.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <functional>
@@ -332,6 +333,25 @@ TEST(DiscreteNormals, DeterministicAndMultiObject) {
     if (c.i == 10) {
       EXPECT_EQ(N[m], Vec3(-1, 0, 0));
     }
+  }
+}
+
+TEST(DiscreteNormals, SameResultForAnyThreadCount) {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> coin(0, 3);
+  const auto cs = make_scene({24, 24, 24}, [&](Coord p) -> ObjectId {
+    const double r = (p.vec() - Vec3(11.6, 12.2, 11.9)).norm();
+    return r <= 8 || (r <= 10 && coin(rng) == 0) ? 1 : 0;
+  });
+  const SurfacePoints sp = surface_points(cs);
+  for (const char* t : {"tw:r=3,win=ball,w=gauss", "pca:r=3", "cd:r=2"}) {
+    const NormalSpec spec = NormalSpec::parse(t);
+    std::vector<Vec3> serial;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      serial = estimate_normals(cs, sp, spec);
+    }
+    EXPECT_EQ(estimate_normals(cs, sp, spec), serial) << t;
   }
 }
 
