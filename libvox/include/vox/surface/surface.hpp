@@ -39,6 +39,23 @@ struct CheckOptions {
 /// separating(6), separating(26), mr(26,6), mr(6,26), mba_class(26,6), mba_class(6,26),
 /// simple(26,6), simple(6,26), well_composed(O), well_composed(I), tunnels26.
 /// Deterministic; examples are the first failures in linear order.
+///
+/// O = voxels with id `object`, S/I = those labelled Surface/Inside; Z^3 − O is everything else,
+/// including other objects and all of Z^3 beyond the grid. Per check (tested / failed):
+/// - o6_connected: |O| / voxels outside the largest 6-component; pass iff one component.
+/// - s26_touches_inside, s6_touches_inside: |S| / points with no 26- (6-) neighbour in I.
+/// - separating(α): |S| / points α-adjacent to a number of α-components of Z^3 − S other than
+///   two; pass iff Z^3 − S has exactly two α-components and no point fails.
+/// - mr(m,n): |S| / points failing is_mr_surface_point on S.
+/// - mba_class(κ,λ): |S| / points whose class from (T_κ(p,S), T_λ(p,Z^3−S)) is not "surface";
+///   `histogram` counts every class.
+/// - simple(κ,λ): |S| / points of S not simple for X = O. Informational: pass iff all simple.
+/// - well_composed(O|I): 4 windows (three 2×2 squares, one 2×2×2 cube) per min corner in
+///   [lo−1, hi]^3 (bbox of O) / critical configurations; examples are window min corners.
+/// - tunnels26: 26- but not 6-adjacent pairs of Z^3 − O near O / pairs that no 6-path of
+///   Z^3 − O joins inside their spanned box; examples are the pair's first voxel.
+/// Cost: linear in the bounding box of O (grown by one), per-point work in parallel (TBB).
+/// Throws InvalidInput if the object has no voxels or the labels do not match the ids.
 std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
                                       const CheckOptions& options = {});
 
@@ -51,7 +68,10 @@ int topological_number(const std::array<bool, 27>& X, Connectivity alpha);
 bool is_simple(const std::array<bool, 27>& X, Connectivity kappa);
 
 /// Morgenthaler–Rosenfeld simple surface point test for (m,n) ∈ {(26,6),(6,26)} on the full
-/// 3×3×3 cube (DESIGN.md): S_nb = S ∩ N*26(p) given as 27 booleans.
+/// 3×3×3 cube (DESIGN.md): S_nb = S ∩ N*26(p) given as 27 booleans. True iff S ∩ N*26(p) is
+/// exactly one m-component and it is m-adjacent to p; exactly two n-components A, B of
+/// (Z^3 − S) ∩ N*26(p) are n-adjacent to p (others are allowed; none occur for passing points);
+/// every q ∈ S m-adjacent to p is n-adjacent to both A and B. Throws InvalidInput for m = 18.
 bool is_mr_surface_point(const std::array<bool, 27>& S_nb, Connectivity m);
 
 /// Malandain–Bertrand–Ayache class name from (C, C̄) = (T_κ(x,X), T_λ(x,X̄)).
