@@ -3,9 +3,11 @@
 // construction of the plane T, and invariants on random scenes.
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <random>
 
 #include "vox/mesh/primitive.hpp"
@@ -32,17 +34,15 @@ struct Fixture {
   ClassifiedScene scene;
   SurfacePoints points;
   std::vector<Vec3> normals;
-  std::vector<std::int32_t> index;
-  std::int32_t find(Coord c) const { return index[scene.spec().linear(c)]; }
+  std::unique_ptr<VisibilityIndex> index;
+  std::int32_t find(Coord c) const { return index->point_of_voxel[scene.spec().linear(c)]; }
 };
 
 Fixture prepare(ClassifiedScene scene, const std::vector<Vec3>* normals = nullptr) {
   Fixture f{std::move(scene), {}, {}, {}};
   f.points = surface_points(f.scene);
   f.normals = normals ? *normals : estimate_normals(f.scene, f.points, NormalSpec::parse("tw:r=2"));
-  f.index.assign(f.scene.spec().size(), -1);
-  for (std::size_t n = 0; n < f.points.size(); ++n)
-    f.index[f.scene.spec().linear(f.points.points[n])] = static_cast<std::int32_t>(n);
+  f.index = std::make_unique<VisibilityIndex>(f.scene, f.points);
   return f;
 }
 
@@ -53,7 +53,7 @@ PointVisibility decide(const Fixture& f, Coord p, const Camera& cam, const std::
   VisibilityOptions opt;
   opt.criterion = Criterion::parse(crit);
   opt.rays = parse_ray_options(rays);
-  return point_visibility(f.scene, static_cast<std::size_t>(n), f.points, f.normals, f.index, cam,
+  return point_visibility(f.scene, static_cast<std::size_t>(n), f.points, f.normals, *f.index, cam,
                           opt);
 }
 
@@ -102,7 +102,7 @@ TEST(PaperFig2a, TwentySixRaySlipsThroughThinPartSixRayDoesNot) {
   auto f = prepare(make_scene({30, 30, 30}, [&](int i, int j, int k) -> ObjectId {
     if (i >= 2 && j >= 2 && k >= 2 && i < 28 && j < 28 && k < 28 && i + j + k >= c &&
         i + j + k <= c + 1)
-      return 1;  // the thin wall
+      return 1;                                                              // the thin wall
     if (i >= 3 && j >= 3 && k >= 3 && i <= 8 && j <= 8 && k <= 8) return 2;  // block behind
     return 0;
   }));
@@ -141,7 +141,7 @@ TEST(PaperFig2a, TwentySixRaySlipsThroughThinPartSixRayDoesNot) {
 // `tangent` keeps p (wrong), `halfspace` (and `strict`) reject it.
 TEST(PaperFig3, OutlinePointKeptByTangentRejectedByHalfspace) {
   auto f = prepare(make_scene({32, 20, 30}, [](int i, int j, int k) -> ObjectId {
-    if (i >= 2 && i < 30 && j >= 2 && j < 18 && k >= 2 && k <= 6) return 1;   // far slab
+    if (i >= 2 && i < 30 && j >= 2 && j < 18 && k >= 2 && k <= 6) return 1;     // far slab
     if (i >= 14 && i < 28 && j >= 2 && j < 18 && k >= 12 && k <= 20) return 2;  // near box
     return 0;
   }));
@@ -195,8 +195,10 @@ TEST(PaperFig4, HalfspaceDecisionMatchesExplicitPlaneT) {
     const auto v = decide(f, {5, 5, 3}, cam, "halfspace");
     const bool expect = plane_T_occludes(Vec3(5, 5, 3), Vec3(5, 5, 5), r, nq);
     EXPECT_EQ(v.state == PointState::OccludedSurface, expect) << nq.transpose();
-    if (v.state == PointState::OccludedSurface) EXPECT_EQ(v.blocker, (Coord{5, 5, 5}));
-    else EXPECT_EQ(v.state, PointState::Visible);
+    if (v.state == PointState::OccludedSurface)
+      EXPECT_EQ(v.blocker, (Coord{5, 5, 5}));
+    else
+      EXPECT_EQ(v.state, PointState::Visible);
     (expect ? occluded : passed)++;
   }
   EXPECT_GT(occluded, 50);
@@ -297,9 +299,11 @@ ClassifiedScene random_scene(unsigned seed) {
   const int n = 2 + static_cast<int>(rng() % 3);
   for (int m = 0; m < n; ++m) {
     const Vec3 c(6 + 20 * u(rng), 6 + 20 * u(rng), 6 + 20 * u(rng));
-    if (m % 2 == 0) prims.push_back(make_ball(c, 2.5 + 4 * u(rng)));
-    else prims.push_back(make_box(c, Vec3(1 + 4 * u(rng), 1 + 4 * u(rng), 1 + 4 * u(rng)),
-                                  random_rotation(seed * 31 + m)));
+    if (m % 2 == 0)
+      prims.push_back(make_ball(c, 2.5 + 4 * u(rng)));
+    else
+      prims.push_back(make_box(c, Vec3(1 + 4 * u(rng), 1 + 4 * u(rng), 1 + 4 * u(rng)),
+                               random_rotation(seed * 31 + m)));
   }
   Scene s;
   s.ids = IdGrid(GridSpec{{32, 32, 32}, Vec3::Zero(), 1.0});
@@ -325,9 +329,9 @@ TEST(Invariants, StrictSubsetHalfspaceSubsetTangentOnRandomScenes) {
     std::normal_distribution<double> g;
     for (int view = 0; view < 4; ++view) {
       const Vec3 d(g(rng), g(rng), g(rng));
-      const Camera cam = view % 2 ? Camera::orthographic(d)
-                                  : Camera::perspective(Vec3(16, 16, 16) + 40 * d.normalized(),
-                                                        Vec3(16, 16, 16));
+      const Camera cam =
+          view % 2 ? Camera::orthographic(d)
+                   : Camera::perspective(Vec3(16, 16, 16) + 40 * d.normalized(), Vec3(16, 16, 16));
       for (const char* rays : {"26", "6", "mixed"}) {
         std::vector<std::vector<PointVisibility>> res;
         for (const char* crit : {"strict", "halfspace", "tangent"}) {
@@ -358,14 +362,48 @@ TEST(Invariants, OutputDoesNotDependOnThreadCount) {
   auto f = prepare(random_scene(11));
   VisibilityOptions opt;
   const Camera cam = Camera::orthographic(Vec3(0.3, -0.5, -0.8));
-  const auto a = compute_visibility(f.scene, f.points, f.normals, cam, opt);
-  std::vector<PointVisibility> b(f.points.size());
+  std::vector<std::vector<PointVisibility>> runs;
+  for (int threads : {1, 2, 3}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    runs.push_back(compute_visibility(f.scene, f.points, f.normals, cam, opt));
+  }
+  std::vector<PointVisibility> serial(f.points.size());
   for (std::size_t n = 0; n < f.points.size(); ++n)
-    b[n] = point_visibility(f.scene, n, f.points, f.normals, f.index, cam, opt);
-  for (std::size_t n = 0; n < a.size(); ++n) {
-    EXPECT_EQ(a[n].state, b[n].state);
-    EXPECT_EQ(a[n].blocker, b[n].blocker);
-    EXPECT_EQ(a[n].steps, b[n].steps);
+    serial[n] = point_visibility(f.scene, n, f.points, f.normals, *f.index, cam, opt);
+  runs.push_back(serial);
+  for (const auto& r : runs)
+    for (std::size_t n = 0; n < r.size(); ++n) {
+      EXPECT_EQ(r[n].state, runs[0][n].state);
+      EXPECT_EQ(r[n].blocker, runs[0][n].blocker);
+      EXPECT_EQ(r[n].steps, runs[0][n].steps);
+    }
+}
+
+// Mixed rays leave out only voxels whose 26-neighbourhood is empty, so they meet the same
+// object voxels as 6-rays: identical states and blockers, never more steps.
+TEST(Invariants, MixedRaysDecideAsSixRays) {
+  for (unsigned seed = 20; seed < 24; ++seed) {
+    auto f = prepare(random_scene(seed));
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g;
+    const Vec3 d(g(rng), g(rng), g(rng));
+    for (const Camera& cam :
+         {Camera::orthographic(d),
+          Camera::perspective(Vec3(16, 16, 16) + 30 * d.normalized(), Vec3(16, 16, 16))}) {
+      VisibilityOptions o6, om;
+      o6.rays = parse_ray_options("6");
+      om.rays = parse_ray_options("mixed");
+      const auto a = compute_visibility(f.scene, f.points, f.normals, cam, o6);
+      const auto b = compute_visibility(f.scene, f.points, f.normals, cam, om);
+      std::size_t fewer = 0;
+      for (std::size_t n = 0; n < a.size(); ++n) {
+        EXPECT_EQ(a[n].state, b[n].state);
+        EXPECT_EQ(a[n].blocker, b[n].blocker);
+        EXPECT_LE(b[n].steps, a[n].steps);
+        fewer += b[n].steps < a[n].steps;
+      }
+      EXPECT_GT(fewer, 0u) << "mixed rays never skipped anything";
+    }
   }
 }
 
@@ -388,8 +426,8 @@ TEST(Invariants, ConvexBallOrthographicIsFrontHemisphere) {
   for (const char* rays : {"26", "6"}) {
     VisibilityOptions opt;
     opt.rays = parse_ray_options(rays);
-    const auto res = compute_visibility(f.scene, f.points, f.normals,
-                                        Camera::orthographic(Vec3(0, 0, -1)), opt);
+    const auto res =
+        compute_visibility(f.scene, f.points, f.normals, Camera::orthographic(Vec3(0, 0, -1)), opt);
     std::map<std::pair<int, int>, int> top;
     for (const Coord& p : f.points.points) {
       auto [it, fresh] = top.emplace(std::make_pair(p.i, p.j), p.k);

@@ -12,10 +12,14 @@ namespace vox {
 
 std::string Criterion::name() const {
   switch (kind) {
-    case Kind::Strict: return "strict";
-    case Kind::Tangent: return "tangent";
-    case Kind::HalfSpace: return "halfspace";
-    case Kind::Skip: return "skip:" + std::to_string(skip);
+    case Kind::Strict:
+      return "strict";
+    case Kind::Tangent:
+      return "tangent";
+    case Kind::HalfSpace:
+      return "halfspace";
+    case Kind::Skip:
+      return "skip:" + std::to_string(skip);
   }
   return "?";
 }
@@ -38,23 +42,19 @@ Criterion Criterion::parse(const std::string& text) {
 
 const char* to_string(PointState s) {
   switch (s) {
-    case PointState::BackFacing: return "back_facing";
-    case PointState::OccludedInside: return "occluded_inside";
-    case PointState::OccludedSurface: return "occluded_surface";
-    case PointState::Visible: return "visible";
+    case PointState::BackFacing:
+      return "back_facing";
+    case PointState::OccludedInside:
+      return "occluded_inside";
+    case PointState::OccludedSurface:
+      return "occluded_surface";
+    case PointState::Visible:
+      return "visible";
   }
   return "?";
 }
 
 namespace {
-
-std::vector<std::int32_t> index_surface_points(const ClassifiedScene& scene,
-                                               const SurfacePoints& points) {
-  std::vector<std::int32_t> of(scene.spec().size(), -1);
-  for (std::size_t n = 0; n < points.size(); ++n)
-    of[scene.spec().linear(points.points[n])] = static_cast<std::int32_t>(n);
-  return of;
-}
 
 /// Perspective centre in index space, after checking that it is usable.
 void check_camera(const ClassifiedScene& scene, const Camera& camera) {
@@ -77,8 +77,8 @@ void check_camera(const ClassifiedScene& scene, const Camera& camera) {
         if (const ObjectId id = scene.scene.ids.get(q); id != 0) {
           std::ostringstream msg;
           msg << "camera centre (" << camera.centre().x() << "," << camera.centre().y() << ","
-              << camera.centre().z() << ") lies inside object " << id << " (voxel " << i << ","
-              << j << "," << k << ")";
+              << camera.centre().z() << ") lies inside object " << id << " (voxel " << i << "," << j
+              << "," << k << ")";
           throw InvalidInput(msg.str());
         }
       }
@@ -86,10 +86,18 @@ void check_camera(const ClassifiedScene& scene, const Camera& camera) {
 
 }  // namespace
 
+VisibilityIndex::VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points)
+    : point_of_voxel(scene.spec().size(), -1), occupancy(scene.spec(), 0) {
+  for (std::size_t n = 0; n < points.size(); ++n)
+    point_of_voxel[scene.spec().linear(points.points[n])] = static_cast<std::int32_t>(n);
+  const auto& ids = scene.scene.ids.data();
+  for (std::size_t v = 0; v < ids.size(); ++v) occupancy[v] = ids[v] != 0;
+}
+
 PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
                                  const SurfacePoints& points, const std::vector<Vec3>& normals,
-                                 const std::vector<std::int32_t>& point_of_voxel,
-                                 const Camera& camera, const VisibilityOptions& options) {
+                                 const VisibilityIndex& index, const Camera& camera,
+                                 const VisibilityOptions& options) {
   const GridSpec& spec = scene.spec();
   const Coord p = points.points[n];
   const Vec3& np = normals[n];
@@ -102,7 +110,7 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
                                : RayTarget::along(r);
   const Criterion& crit = options.criterion;
   const double eps2 = options.parallel_eps * options.parallel_eps;
-  DiscreteRay ray(p, target, spec.dims, options.rays, nullptr);
+  DiscreteRay ray(p, target, spec.dims, options.rays, &index.occupancy);
   Coord q;
   std::int32_t steps = 0;
   while (ray.next(q)) {
@@ -119,14 +127,18 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
     bool occludes = true;
     switch (crit.kind) {
       case Criterion::Kind::Strict:
-      case Criterion::Kind::Skip: occludes = true; break;
-      case Criterion::Kind::Tangent: occludes = false; break;
+      case Criterion::Kind::Skip:
+        occludes = true;
+        break;
+      case Criterion::Kind::Tangent:
+        occludes = false;
+        break;
       case Criterion::Kind::HalfSpace: {
         // Sect. 3.3-3.4: plane T contains the projection ray r̃_p and is orthogonal to the
         // plane spanned by r̃_p and N_q; its normal in that plane is N⊥. q occludes p unless p's
         // projection ray passes strictly on the outer side of q's local surface, i.e. unless
         // q − p lies strictly on the side opposite to N⊥.
-        const std::int32_t m = point_of_voxel[spec.linear(q)];
+        const std::int32_t m = index.point_of_voxel[spec.linear(q)];
         VOX_ASSERT(m >= 0);
         const Vec3& nq = normals[static_cast<std::size_t>(m)];
         const Vec3 nperp = nq - nq.dot(r) * r;
@@ -156,11 +168,11 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                        std::to_string(points.size()) + " surface points");
   if (!(options.parallel_eps >= 0.0)) throw InvalidInput("visibility: parallel_eps must be >= 0");
   check_camera(scene, camera);
-  const auto point_of_voxel = index_surface_points(scene, points);
+  const VisibilityIndex index(scene, points);
   std::vector<PointVisibility> out(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n)
-      out[n] = point_visibility(scene, n, points, normals, point_of_voxel, camera, options);
+      out[n] = point_visibility(scene, n, points, normals, index, camera, options);
   });
   return out;
 }

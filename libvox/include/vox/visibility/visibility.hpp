@@ -20,7 +20,7 @@ struct Criterion {
   enum class Kind { Strict, Tangent, HalfSpace, Skip };
   Kind kind = Kind::HalfSpace;
   int skip = 0;
-  std::string name() const;  ///< "strict", "tangent", "halfspace", "skip:3"
+  std::string name() const;                         ///< "strict", "tangent", "halfspace", "skip:3"
   static Criterion parse(const std::string& text);  ///< \throws InvalidInput
 };
 
@@ -55,10 +55,20 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options);
 
-/// One point, for tests and tools (same semantics as compute_visibility).
+/// Lookup structures of the plain walk, built once per scene: the surface-point index of
+/// every voxel (−1: not a surface point) and the object occupancy (the `near` mask of mixed
+/// rays). Memory: 5 bytes per voxel.
+struct VisibilityIndex {
+  std::vector<std::int32_t> point_of_voxel;
+  Grid3<std::uint8_t> occupancy;
+  VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points);
+};
+
+/// One point, for tests and tools (same semantics as compute_visibility; the camera is not
+/// checked here).
 PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t point_index,
                                  const SurfacePoints& points, const std::vector<Vec3>& normals,
-                                 const std::vector<std::int32_t>& point_of_voxel,
-                                 const Camera& camera, const VisibilityOptions& options);
+                                 const VisibilityIndex& index, const Camera& camera,
+                                 const VisibilityOptions& options);
 
 }  // namespace vox
