@@ -25,8 +25,7 @@ void print_scene_summary(const LoadedScene& ls) {
     inside += l == Label::Inside;
   }
   std::printf("objects %zu, surface points %zu, inside points %zu (border%d)\n",
-              ls.scene.scene.objects.size(), surface, inside,
-              static_cast<int>(ls.scene.border));
+              ls.scene.scene.objects.size(), surface, inside, static_cast<int>(ls.scene.border));
   for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
 }
 
@@ -59,9 +58,10 @@ int print_topology(const LoadedScene& ls, bool json, int examples) {
   CheckOptions opt;
   opt.max_examples = examples;
   std::ostringstream js;
-  js << "{\"scene\":" << json_str(ls.description) << ",\"border\":"
-     << static_cast<int>(ls.scene.border) << ",\"dims\":[" << ls.scene.spec().dims[0] << ","
-     << ls.scene.spec().dims[1] << "," << ls.scene.spec().dims[2] << "],\"objects\":[";
+  js << "{\"scene\":" << json_str(ls.description)
+     << ",\"border\":" << static_cast<int>(ls.scene.border) << ",\"dims\":["
+     << ls.scene.spec().dims[0] << "," << ls.scene.spec().dims[1] << "," << ls.scene.spec().dims[2]
+     << "],\"objects\":[";
   int failed = 0;
   bool first_obj = true;
   for (const auto& obj : ls.scene.scene.objects) {

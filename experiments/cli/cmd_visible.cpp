@@ -36,8 +36,8 @@ void ViewArgs::add_to(CLI::App& app) {
 Camera ViewArgs::camera(const GridSpec& spec) const {
   if (!ortho.empty()) return Camera::parse_ortho(ortho);
   if (!persp.empty()) {
-    const Vec3 centre = spec.world(Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1),
-                                        0.5 * (spec.dims[2] - 1)));
+    const Vec3 centre = spec.world(
+        Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1), 0.5 * (spec.dims[2] - 1)));
     return Camera::parse_persp(persp, centre);
   }
   throw InvalidInput("a camera is required: --ortho DX,DY,DZ or --persp EX,EY,EZ[,...]");
@@ -72,17 +72,17 @@ void print_view_summary(const ViewResult& r) {
     if (p.state != PointState::BackFacing) ++rays;
     steps += static_cast<std::size_t>(p.steps);
   }
-  std::printf("camera %s, criterion %s, rays %s, normals %s\n",
-              r.camera->option_syntax().c_str(), r.criterion.name().c_str(),
-              to_string(r.rays).c_str(), r.normal_spec.name().c_str());
-  std::printf("surface points %zu: visible %zu, occluded by inside %zu, occluded by surface %zu, "
-              "back-facing %zu\n",
-              r.visibility.size(), counts[3], counts[1], counts[2], counts[0]);
+  std::printf("camera %s, criterion %s, rays %s, normals %s\n", r.camera->option_syntax().c_str(),
+              r.criterion.name().c_str(), to_string(r.rays).c_str(), r.normal_spec.name().c_str());
+  std::printf(
+      "surface points %zu: visible %zu, occluded by inside %zu, occluded by surface %zu, "
+      "back-facing %zu\n",
+      r.visibility.size(), counts[3], counts[1], counts[2], counts[0]);
   const double t = r.visibility_seconds;
-  std::printf("normals %.3f s; visibility %.3f s: %zu rays (%.3g rays/s), %zu voxel steps "
-              "(%.3g steps/s)\n",
-              r.normal_seconds, t, rays, t > 0 ? rays / t : 0.0, steps,
-              t > 0 ? steps / t : 0.0);
+  std::printf(
+      "normals %.3f s; visibility %.3f s: %zu rays (%.3g rays/s), %zu voxel steps "
+      "(%.3g steps/s)\n",
+      r.normal_seconds, t, rays, t > 0 ? rays / t : 0.0, steps, t > 0 ? steps / t : 0.0);
 }
 
 PointsPly to_ply(const LoadedScene& ls, const ViewResult& r) {

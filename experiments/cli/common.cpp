@@ -105,8 +105,8 @@ LoadedScene load_scene(const SceneArgs& args) {
     if (rep.degenerate_faces)
       out.notes.push_back(src + ": " + std::to_string(rep.degenerate_faces) +
                           " degenerate faces (they cross no column and are ignored)");
-    const bool open = !rep.is_closed() || !rep.is_manifold() || !rep.is_oriented() ||
-                      rep.duplicate_faces;
+    const bool open =
+        !rep.is_closed() || !rep.is_manifold() || !rep.is_oriented() || rep.duplicate_faces;
     if (open && !args.allow_open)
       throw InvalidInput(src + ": " + rep.defects() +
                          " (refused: pass --allow-open to voxelize it by winding number anyway)");
@@ -119,7 +119,8 @@ LoadedScene load_scene(const SceneArgs& args) {
                          " self-intersecting face pairs (refused: pass "
                          "--allow-self-intersections to voxelize by winding number anyway)");
     if (rep.self_intersections)
-      out.notes.push_back(src + ": self-intersecting; voxelized anyway "
+      out.notes.push_back(src +
+                          ": self-intersecting; voxelized anyway "
                           "(--allow-self-intersections): inside = non-zero winding number");
     inputs.push_back({src, std::move(mesh)});
   }
@@ -141,10 +142,18 @@ std::string json_str(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
+      case '"':
+        o += "\\\"";
+        break;
+      case '\\':
+        o += "\\\\";
+        break;
+      case '\n':
+        o += "\\n";
+        break;
+      case '\t':
+        o += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char b[8];
