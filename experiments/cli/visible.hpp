@@ -35,4 +35,7 @@ void print_view_summary(const ViewResult& r);
 PointsPly to_ply(const LoadedScene& ls, const ViewResult& r);
 int print_topology(const LoadedScene& ls, bool json, int examples);
 
+Runner add_compare(CLI::App& app);
+Runner add_render(CLI::App& app);
+
 }  // namespace vox::cli

@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `vox compare` (metrics of the discrete decision against an exact reference) and
+// `vox render` (PNG images in the style of the paper's Fig. 6 and 7).
+
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "common.hpp"
+#include "visible.hpp"
+#include "vox/exact/exact.hpp"
+#include "vox/io/points.hpp"
+#include "vox/metrics/metrics.hpp"
+#include "vox/render/render.hpp"
+
+namespace vox::cli {
+
+namespace {
+
+struct ReferenceArgs {
+  std::string reference = "mesh";
+  double pixels_per_voxel = 1.0;
+  MetricsOptions metrics;
+  void add_to(CLI::App& app) {
+    app.add_option("--reference", reference,
+                   "Exact reference: mesh (the source meshes / primitives) or cubes (union of "
+                   "the closed voxel cubes; works for volume files)")
+        ->check(CLI::IsMember({"mesh", "cubes"}))
+        ->capture_default_str();
+    app.add_option("--pixels-per-voxel", pixels_per_voxel,
+                   "Image resolution of the exact depth image")
+        ->check(CLI::Range(0.05, 16.0))
+        ->capture_default_str();
+    app.add_option("--tau-image", metrics.tau_image_px, "τ for uncovered_fn, in pixels")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    app.add_option("--tau-depth", metrics.tau_depth_voxels,
+                   "τ_depth for intrusions and gaps, in voxels")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+  }
+};
+
+struct Reference {
+  std::vector<std::uint8_t> exact;
+  DepthImage image;
+  std::optional<DepthImage> fine;  // coverage sampling image (2×2 per pixel)
+};
+
+Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const ReferenceArgs& a) {
+  Reference out;
+  const ImageFrame frame = default_frame(ls.scene.spec(), *r.camera, a.pixels_per_voxel);
+  if (a.reference == "mesh") {
+    for (const auto& o : ls.scene.scene.objects)
+      if (!ls.geometry.has_solid(o.id))
+        throw InvalidInput(ls.description +
+                           ": the mesh reference needs the source meshes (use --reference cubes "
+                           "for a volume file)");
+    const MeshReference ref(ls.geometry);
+    out.exact = ref.exact_visible(ls.scene, r.points, *r.camera);
+    out.image = render_depth_mesh(ref, *r.camera, frame);
+    out.fine = render_depth_mesh(ref, *r.camera, frame.refined(2));
+  } else {
+    out.exact = cube_visible(ls.scene, r.points, *r.camera);
+    out.image = render_depth_cubes(ls.scene.scene, *r.camera, frame);
+    out.fine = render_depth_cubes(ls.scene.scene, *r.camera, frame.refined(2));
+  }
+  return out;
+}
+
+/// Intrusion flag per point (same definition as Metrics::intrusions).
+std::vector<std::uint8_t> intrusion_flags(const LoadedScene& ls, const ViewResult& r,
+                                          const DepthImage& img, double tau_depth_voxels) {
+  std::vector<std::uint8_t> f(r.points.size(), 0);
+  const double tau = tau_depth_voxels * ls.scene.spec().h;
+  for (std::size_t n = 0; n < r.points.size(); ++n) {
+    if (r.visibility[n].state != PointState::Visible) continue;
+    const Vec3 uvd = r.camera->project(ls.scene.spec().world(r.points.points[n]));
+    const auto px = img.frame.pixel_of(uvd.x(), uvd.y());
+    if (!px) continue;
+    const std::size_t i = img.frame.index(px->first, px->second);
+    if (!img.is_background(i) && img.depth[i] < uvd.z() - tau) f[n] = 1;
+  }
+  return f;
+}
+
+}  // namespace
+
+Runner add_compare(CLI::App& app) {
+  auto* sub = app.add_subcommand("compare",
+                                 "Metrics of the discrete visible set against an exact reference");
+  auto args = std::make_shared<SceneArgs>();
+  auto view = std::make_shared<ViewArgs>();
+  auto ref = std::make_shared<ReferenceArgs>();
+  auto json = std::make_shared<std::string>();
+  args->add_to(*sub, false);
+  view->add_to(*sub);
+  ref->add_to(*sub);
+  sub->add_option("--json", *json, "Also write the metrics as JSON to this file");
+  return [=]() {
+    LoadedScene ls = load_scene(*args);
+    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
+    const ViewResult r = compute_view(ls, *view);
+    print_view_summary(r);
+    Stopwatch sw;
+    const Reference e = compute_reference(ls, r, *ref);
+    const Metrics m = compute_metrics(ls.scene, r.points, r.visibility, e.exact, e.image, *r.camera,
+                                      ref->metrics, e.fine ? &*e.fine : nullptr);
+    std::printf("reference %s (%.3f s)\n%s", ref->reference.c_str(), sw.seconds(),
+                m.to_lines().c_str());
+    if (!json->empty()) {
+      std::ostringstream js;
+      js << "{\"scene\":" << json_str(ls.description)
+         << ",\"camera\":" << json_str(r.camera->option_syntax())
+         << ",\"criterion\":" << json_str(r.criterion.name())
+         << ",\"rays\":" << json_str(to_string(r.rays))
+         << ",\"normals\":" << json_str(r.normal_spec.name())
+         << ",\"reference\":" << json_str(ref->reference) << ",\"metrics\":" << m.to_json()
+         << "}\n";
+      write_file_atomic(*json, js.str());
+      std::printf("wrote %s\n", json->c_str());
+    }
+    return 0;
+  };
+}
+
+Runner add_render(CLI::App& app) {
+  auto* sub =
+      app.add_subcommand("render", "PNG image of the visible points (and the exact reference)");
+  auto args = std::make_shared<SceneArgs>();
+  auto view = std::make_shared<ViewArgs>();
+  auto ref = std::make_shared<ReferenceArgs>();
+  auto out = std::make_shared<std::string>();
+  auto mode = std::make_shared<std::string>("points");
+  auto splat = std::make_shared<double>(1.0);
+  auto crop = std::make_shared<std::vector<int>>();
+  args->add_to(*sub, false);
+  view->add_to(*sub);
+  ref->add_to(*sub);
+  sub->add_option("-o,--output", *out, "Output PNG")->required();
+  sub->add_option("--image", *mode,
+                  "points (visible points), exact (reference image), panel (both side by side), "
+                  "overlay (errors: FP red, FN blue, intrusions magenta)")
+      ->check(CLI::IsMember({"points", "exact", "panel", "overlay"}))
+      ->capture_default_str();
+  sub->add_option("--splat", *splat, "Splat size in pixels")->check(CLI::Range(0.1, 16.0));
+  sub->add_option("--crop", *crop, "Also show a magnified crop X,Y,W,H,FACTOR (pixels)")
+      ->delimiter(',')
+      ->expected(5);
+  return [=]() {
+    LoadedScene ls = load_scene(*args);
+    const ViewResult r = compute_view(ls, *view);
+    print_view_summary(r);
+    const ImageFrame frame = default_frame(ls.scene.spec(), *r.camera, ref->pixels_per_voxel);
+    SplatOptions so;
+    so.splat_px = *splat;
+    const RgbImage points = render_visible_points(ls.scene.spec(), r.points, r.normals,
+                                                  r.visibility, *r.camera, frame, so);
+    RgbImage img = points;
+    std::vector<RgbImage> panels;
+    std::vector<std::string> captions;
+    if (*mode != "points") {
+      const Reference e = compute_reference(ls, r, *ref);
+      const RgbImage exact = render_depth_image(e.image, *r.camera);
+      if (*mode == "exact") img = exact;
+      if (*mode == "overlay")
+        img = render_error_overlay(e.image, *r.camera, ls.scene.spec(), r.points, r.visibility,
+                                   e.exact,
+                                   intrusion_flags(ls, r, e.image, ref->metrics.tau_depth_voxels));
+      if (*mode == "panel") {
+        panels = {points, exact};
+        captions = {r.criterion.name() + ", " + to_string(r.rays) + "-rays",
+                    "exact (" + ref->reference + ")"};
+      }
+    }
+    if (!crop->empty()) {
+      const auto& c = *crop;
+      if (panels.empty()) {
+        panels = {img};
+        captions = {""};
+      }
+      const std::size_t base = panels.size();
+      for (std::size_t n = 0; n < base; ++n) {
+        panels.push_back(crop_magnify(panels[n], c[0], c[1], c[2], c[3], c[4]));
+        captions.push_back(captions[n] + " (x" + std::to_string(c[4]) + ")");
+      }
+      img = compose_panels(panels, captions, static_cast<int>(base));
+    } else if (!panels.empty()) {
+      img = compose_panels(panels, captions, static_cast<int>(panels.size()));
+    }
+    write_png(*out, img);
+    std::printf("wrote %s (%d x %d)\n", out->c_str(), img.width, img.height);
+    return 0;
+  };
+}
+
+}  // namespace vox::cli
