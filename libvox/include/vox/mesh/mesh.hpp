@@ -25,15 +25,22 @@ struct TriangleMesh {
   std::size_t num_faces() const { return static_cast<std::size_t>(F.rows()); }
 };
 
-/// Read OFF, OBJ, PLY or STL (by extension, case-insensitive) through OpenMesh. Polygons are
-/// fan-triangulated; STL corners with bit-identical positions are welded.
-/// \throws IoError (missing, unreadable, empty, truncated file, unknown extension) and
-///         InvalidInput (non-finite coordinates, face index out of range, no faces), the
-///         message naming the file and the defect.
+/// Read OFF, OBJ, PLY or STL (by extension, case-insensitive). Polygons are
+/// fan-triangulated; STL corners with identical positions are welded. Coordinates are read
+/// exactly as doubles (binary STL: float). libvox parses these formats itself, strictly (OFF
+/// counts must match the data; binary PLY/STL sizes are checked; no data may follow the last
+/// declared element), because OpenMesh's readers read PLY as float, accept truncated files
+/// and split vertices at non-manifold edges. Faces are kept as in the file, degenerate or not.
+/// \throws IoError (missing, unreadable, empty, truncated or malformed file, unknown
+///         extension) and InvalidInput (non-finite coordinates, face index out of range, face
+///         with < 3 vertices, no faces), the message "<path>: <defect>" on one line.
 TriangleMesh read_mesh(const std::filesystem::path& path);
 
-/// Write OFF, OBJ or PLY (by extension) atomically (temporary name, then rename).
-/// \throws IoError
+/// Write OFF, OBJ or PLY (by extension) atomically ("<path>.tmp-XXXXXX", then rename).
+/// Round trips exactly: ASCII formats use the shortest decimal that reads back to the same
+/// double; PLY is binary little-endian with double coordinates.
+/// \throws IoError (unknown extension, cannot write), InvalidInput (non-finite vertex, face
+///         index out of range)
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
 
 /// What is wrong (or right) with a mesh. Counts are exact.
@@ -54,7 +61,8 @@ struct MeshReport {
   bool is_closed() const { return boundary_edges == 0; }
   bool is_manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices == 0; }
   bool is_oriented() const { return inconsistent_edges == 0; }
-  /// Closed, manifold, oriented, finite, no degenerate faces, no self-intersection.
+  /// Has faces; closed, manifold, oriented, finite, no degenerate or duplicate faces, no
+  /// self-intersection (an unchecked mesh counts as free of them).
   bool is_watertight() const;
   /// One line naming every defect, e.g. "open: 4 boundary edges; 2 non-manifold edges";
   /// "watertight" when there is none.
@@ -65,7 +73,14 @@ struct ValidateOptions {
   bool self_intersections = true;  ///< run CGAL PMP's self-intersection test (O(F log F))
 };
 
-/// Validate a mesh (topology exactly; self-intersections with CGAL PMP).
+/// Validate a mesh (topology exactly; self-intersections with CGAL PMP). Edges and fans
+/// ignore faces with a repeated index; components count faces joined through shared vertices
+/// (unreferenced vertices are not a component). Self-intersections: pairs of distinct
+/// non-degenerate finite faces that meet other than in the vertices/edges they share by index
+/// (faces with the same vertex set are duplicates, not intersections), with CGAL PMP's rules:
+/// PMP's self_intersections() on a Surface_mesh when the mesh is manifold, oriented, finite and
+/// free of degenerate and duplicate faces; otherwise the same test on the triangle soup.
+/// Cost O(F log F). \throws InvalidInput if F references a missing vertex.
 MeshReport validate(const TriangleMesh& mesh, const ValidateOptions& options = {});
 
 /// Axis-aligned bounding box of V (world space). Empty box for an empty mesh.

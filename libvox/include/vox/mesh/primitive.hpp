@@ -31,7 +31,8 @@ struct Primitive {
   /// function; for a box, the normal of the nearest face, averaged on ties).
   Vec3 normal(const Vec3& p_ws) const;
   /// Closed mesh approximating the primitive (outward oriented); `detail` is the
-  /// subdivision level (icosphere) or segments / 8 (tori, cylinders). HalfSpace throws.
+  /// subdivision level (icosphere) or segments / 8 (tori: 16·detail major and 8·detail minor
+  /// segments; cylinders: 8·detail segments). Vertices lie on the surface. HalfSpace throws.
   TriangleMesh mesh(int detail = 4) const;
   /// World bounding box (HalfSpace: throws InvalidInput).
   Eigen::AlignedBox3d bounds() const;
