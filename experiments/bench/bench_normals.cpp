@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Normal estimators on a rasterized ball: items_per_second = surface points per second.
 // Set-up (rasterization, classification, the AABB tree of `true`) is outside the timed loop.
+// Real time: the estimators run on TBB worker threads.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -79,9 +80,9 @@ void BM_NormalsTrue(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_NormalsTW)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalsTWBallGauss3)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalsZH)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalsPCA)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalsCD)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NormalsTrue)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NormalsTW)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NormalsTWBallGauss3)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NormalsZH)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NormalsPCA)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NormalsCD)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_NormalsTrue)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
