@@ -25,12 +25,17 @@ namespace vox {
 struct FitOptions {
   int resolution = 64;
   double voxel_size = 0.0;                       ///< > 0 overrides resolution
-  std::optional<Eigen::AlignedBox3d> box;        ///< replaces the bounds when set
+  std::optional<Eigen::AlignedBox3d> box{};      ///< replaces the bounds when set
   int padding = 1;
 };
 
 /// Grid covering `bounds` (world). Voxel centres: origin + h·(i,j,k); the bounds' centre maps
-/// to the centre of the grid. \throws InvalidInput for empty bounds or bad options.
+/// to the centre of the grid. h = longest side / resolution, so along the longest axis the
+/// bounds are exactly `resolution` voxel cubes [i − ½, i + ½] wide (a ball of diameter D at
+/// resolution N spans N voxels); every other axis gets the fewest voxels covering the bounds.
+/// The `padding` voxels on each side have their centres outside the bounds.
+/// \throws InvalidInput for empty or non-finite bounds / box, zero longest side, resolution < 1,
+/// voxel_size < 0 or non-finite, padding < 1, more than 65536 voxels on an axis or 2^31 in all.
 GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options = {});
 
 enum class VoxelizeMethod {
@@ -81,9 +86,12 @@ struct VoxelizeReport {
 };
 
 /// Voxelize several solids into one scene with distinct object ids (1, 2, ... in input order,
-/// each 6-component of an input its own id under KeepAll). \throws InvalidInput when two
-/// inputs overlap (naming both and a shared voxel), when an input yields no voxel, or
-/// (Fail policy) when an input is not 6-connected; more than 65535 objects is an error.
+/// each 6-component of an input its own id under KeepAll, components in the order of
+/// components6). Object names: the input's name for its first component, "name#c" for the
+/// c-th (c ≥ 2). Overlap is checked on the inputs' full masks, before the component policy.
+/// \throws InvalidInput when two inputs overlap (naming both and the first shared voxel
+/// "(i,j,k)" in linear order), when an input yields no voxel, or (Fail policy) when an input is
+/// not 6-connected; more than 65535 objects is an error.
 Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec,
                      const SceneOptions& options = {}, VoxelizeReport* report = nullptr);
 
