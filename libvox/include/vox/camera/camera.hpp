@@ -20,10 +20,13 @@ class Camera {
  public:
   enum class Kind { Orthographic, Perspective };
 
-  /// \throws InvalidInput for a zero or non-finite direction.
+  /// up_hint zero: chosen automatically (world z, or y when the view is within 1e-6 rad of
+  /// ±z). \throws InvalidInput for a zero or non-finite direction, a non-finite up_hint or
+  /// one parallel to the direction.
   static Camera orthographic(const Vec3& direction, const Vec3& up_hint = Vec3::Zero());
-  /// \throws InvalidInput for non-finite input, look_at == centre, fov outside (0, 180).
-  /// up_hint zero: chosen automatically (world z, or y when the view is along z).
+  /// \throws InvalidInput for non-finite input, look_at == centre, fov outside (0, 180), an
+  /// up_hint parallel to the view. up_hint zero: chosen automatically (world z, or y when the
+  /// view is along z).
   static Camera perspective(const Vec3& centre, const Vec3& look_at,
                             const Vec3& up_hint = Vec3::Zero(), double fov_deg = 40.0);
 
@@ -37,21 +40,32 @@ class Camera {
   const Vec3& look_at() const { return m_look_at; }
   double fov_deg() const { return m_fov_deg; }
 
-  /// Unit projection ray r̃_p from p toward the viewer (world space).
+  /// Unit projection ray r̃_p from p toward the viewer (world space). Perspective:
+  /// \pre p_ws != centre() (not checked: hot path; the result would be NaN).
   Vec3 to_viewer(const Vec3& p_ws) const;
   /// Continuous projection (u, v, depth) of a world point; depth grows away from the viewer.
+  /// Orthographic: (right·p, up·p, forward·p). Perspective: depth = forward·(p − c),
+  /// (u, v) = focal·(right·(p − c), up·(p − c))/depth with focal = 1/tan(fov/2), so the
+  /// look-at projects to (0, 0, |look_at − c|); \pre depth > 0 (u, v meaningless otherwise).
   Vec3 project(const Vec3& p_ws) const;
   /// N_p · r̃_p > 0 (the paper's cos δ > 0).
   bool is_front_facing(const Vec3& p_ws, const Vec3& normal) const {
     return normal.dot(to_viewer(p_ws)) > 0.0;
   }
   /// The `vox visible` option that recreates this camera, e.g. "--ortho 0,0,-1" or
-  /// "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40" (shortest round-trip decimal digits).
+  /// "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40" (shortest round-trip decimal digits of the
+  /// values given at construction: parsing it yields an equal Camera). Orthographic with a
+  /// non-zero up_hint: "--ortho DX,DY,DZ,UX,UY,UZ".
   std::string option_syntax() const;
-  /// Parse the value of --ortho "DX,DY,DZ" or --persp "EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]"
-  /// (look-at defaults to `default_look_at`). \throws InvalidInput naming the option.
+  /// Parse the value of --ortho "DX,DY,DZ[,UX,UY,UZ]" or
+  /// --persp "EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]" (look-at defaults to `default_look_at`,
+  /// up to automatic, FOV to 40). \throws InvalidInput naming the option and the value, e.g.
+  /// "--ortho: expected 3 or 6 comma-separated numbers, got '1,2'".
   static Camera parse_ortho(const std::string& value);
   static Camera parse_persp(const std::string& value, const Vec3& default_look_at);
+
+  /// Same kind and same construction arguments (hence same basis).
+  bool operator==(const Camera&) const = default;
 
  private:
   Kind m_kind = Kind::Orthographic;
@@ -59,6 +73,7 @@ class Camera {
   Vec3 m_centre = Vec3::Zero(), m_look_at = Vec3::Zero();
   double m_fov_deg = 40.0;
   double m_focal = 1.0;
+  Vec3 m_direction_arg = Vec3(0, 0, -1), m_up_arg = Vec3::Zero();  // as given (option_syntax)
 };
 
 }  // namespace vox

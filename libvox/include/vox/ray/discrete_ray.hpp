@@ -2,27 +2,55 @@
 #pragma once
 /// \file Discrete viewing rays (DESIGN.md, Discrete viewing rays). Index space throughout:
 /// the ray starts at the centre of voxel p (integer point) and follows the continuous segment
-/// to the centre of projection c_is (perspective) or the half-line along the unit... (any
-/// non-zero) direction toward the viewer (orthographic). p itself is never listed. The walk
-/// ends at the first voxel outside the box [0, dims) (not listed) or after the voxel containing
-/// c_is (listed, if inside the box).
+/// to the centre of projection c_is (perspective) or the half-line along the (any non-zero)
+/// direction toward the viewer (orthographic). Let u = c_is − p or u = direction. p itself is
+/// never listed. The walk ends at the first voxel outside the box [0, dims) (not listed) or at
+/// the end of the segment (below). p outside the box, or u = 0 for a point target: empty ray.
 ///
-/// Exactness: the inputs (c_is − p or the direction) are doubles, i.e. exact rationals; every
-/// decision (26: rounding of the minor coordinates, ties at exactly 1/2; 6: which cube face
-/// the segment leaves through, ties at edges and corners) is made with exact integer
-/// arithmetic on the doubles' mantissas, so integer camera positions give exact ties.
+/// Exactness: the inputs (c_is and p, or the direction) are doubles, i.e. exact rationals.
+/// The constructor converts u exactly into integers U = u·2^S (128-bit); every decision (26:
+/// rounding of the minor coordinates, ties at exactly 1/2; 6: which cube face the segment
+/// leaves through, ties at edges and corners; the end of the segment) is then exact integer
+/// arithmetic (Bresenham-like error terms), so integer camera positions give exact ties.
+/// A component |u_b| < 2^-40·max|u| is replaced by 0: this changes nothing inside a grid of
+/// fewer than 2^31 voxels per axis. Directions are always converted exactly. A point target
+/// is converted exactly unless u needs more than 116 bits (a non-zero coordinate of c_is
+/// below ~2^-80 next to a large one, or |u| ≥ 2^60): then U is rounded (relative error
+/// < 2^-50, `is_exact()` is false).
 ///
-/// Tie rules (documented, tested):
-///  - 26: driving axis a = argmax |u_i| (ties: lowest axis); at slice t the other coordinates
-///    are p_b + u_b·t/|u_a| rounded half up (x.5 ↦ x+1, i.e. toward +∞).
-///  - 6, FixedAxisOrder: when the segment leaves the current cube through an edge or corner
-///    (several axes reach their boundary at the same parameter), step the tied axes one at a
-///    time in order x, y, z; every listed voxel is 6-adjacent to the previous one.
-///  - 6, Supercover: as FixedAxisOrder, but at an edge/corner every voxel of the 2×2 (2×2×2)
-///    block around it is listed (each once): all voxels whose closed cube meets the segment.
-///  - Mixed: the 6-walk, except that from a voxel whose 26-neighbourhood holds no object voxel
-///    (per the `near` mask: 1 = object voxel) the walk jumps to the 26-line voxel of the next
-///    driving-axis slice (a 26-step) and resumes the 6-walk from there.
+/// Tie and end rules (documented, tested). "Crossing n of axis b" is the boundary plane at
+/// distance n + 1/2 from p along b, reached at parameter τ = (n + 1/2)/|u_b| (the segment is
+/// τ ∈ [0, 1]). rhu(x) = ⌊x + 1/2⌋ (round half up, toward +∞).
+///  - 26: driving axis a = argmax |u_i| (ties: lowest axis); the voxel of slice t = 1, 2, ...
+///    has coordinate p_a + sign(u_a)·t on a and p_b + rhu(u_b·t/|u_a|) on the others. Point
+///    target: slices t = 1..T with T = |rhu(c_a) − p_a|; then, if the voxel rhu(c_is) (the
+///    voxel containing c_is, rounded per axis) differs from the voxel of slice T, it is
+///    appended (it differs by 1 in at most the minor coordinates: still 26-adjacent). So the
+///    last voxel is rhu(c_is) (unless the ray left the grid before).
+///  - 6, FixedAxisOrder: Amanatides–Woo; when the segment leaves the current cube through an
+///    edge or corner (several axes reach their boundary at the same parameter), step the tied
+///    axes one at a time in order x, y, z; every listed voxel is 6-adjacent to the previous
+///    one. Point target: crossing n of axis b is made iff τ < 1, or τ = 1 and u_b > 0; so the
+///    last voxel is rhu(c_is), the voxel containing c_is, as for 26.
+///  - 6, Supercover: as FixedAxisOrder, but at an edge (corner) every voxel of the 2×2 (2×2×2)
+///    block around it other than the current one is listed, each once, in binary order of
+///    the tied axes (x; y; x+y; z; x+z; y+z; x+y+z, each moved toward the viewer); the walk
+///    continues from the diagonal one. Block voxels outside the grid are skipped; the walk
+///    ends if the diagonal one is outside. Point target: every crossing with τ ≤ 1 is made.
+///    Result: exactly the voxels inside the grid, other than p, whose closed cube meets the
+///    closed segment (half-line). When c_is lies on a cube boundary, every voxel whose closed
+///    cube contains c_is is listed, the last one beyond it in the ray's direction.
+///  - Mixed (Yagel et al.): the 6-walk (with `ties`), except that from a voxel v = L(t) of
+///    the 26-line whose 3×3×3 block (v and its 26 neighbours; voxels outside the grid count
+///    as empty) holds no object voxel (`near` ≠ 0), it makes a 26-step to L(t+1) and resumes
+///    the 6-walk there exactly. Here L(t) is the voxel the 6-walk occupies just before the
+///    parameter t/|u_a| of slice t (the 26 voxel, but with half-way minor coordinates rounded
+///    toward p instead of up), so the 6-walk state at L(t) is the exact one. Point target:
+///    26-steps only to slices t ≤ |u_a|. Consequence (tested): a Mixed ray is the 6 ray with
+///    some voxels left out, each of them a 26-neighbour of an earlier listed voxel whose block
+///    is empty; so it meets exactly the object voxels the 6 ray meets, in the same order.
+///    From a voxel off the line the 6-walk continues (it reaches L(t) within one slice).
+///    near == nullptr: Mixed behaves as 6.
 
 #include <cstdint>
 #include <iterator>
@@ -57,13 +85,58 @@ struct RayTarget {
 class DiscreteRay {
  public:
   /// \param dims grid size (walk ends on leaving [0,dims)); \param near for Mixed only
-  /// (object occupancy over the same grid; may be null for other models).
+  /// (object occupancy over the same grid; may be null for other models). O(1), no allocation.
+  /// \throws InvalidInput for a zero or non-finite direction, a non-finite point, or a
+  /// `near` grid whose dims differ from `dims` (Mixed).
   DiscreteRay(Coord p, const RayTarget& target, const std::array<int, 3>& dims,
               const RayOptions& options, const Grid3<std::uint8_t>* near = nullptr);
   bool next(Coord& out);
+  /// False iff the conversion of u to integers had to round (see the file comment).
+  bool is_exact() const { return m_exact; }
 
  private:
-  // State: defined by the ray module's implementer (plain members, no heap allocation).
+  __extension__ typedef __int128 Wide;
+  enum class Mode : std::uint8_t { Done, Line26, Walk6, Walk6s, Mixed };
+
+  int choose() const;
+  void step6(int m);
+  void make_infinite(int m);
+  int tie_block(int m);  // supercover: queue the block, step to its diagonal; tied axes
+  void advance_line();   // Mixed: L(t) -> L(t+1)
+  bool block_free();     // Mixed: no object voxel in the 3x3x3 block around m_v
+  bool box_empty(const int lo[3], const int hi[3]) const;
+  bool next26(Coord& out);
+  bool next6(Coord& out);
+  bool next6s(Coord& out);
+  bool next_mixed(Coord& out);
+  bool pop_pending(Coord& out);
+
+  Mode m_mode = Mode::Done;
+  bool m_exact = true;
+  bool m_stop_after_pending = false;
+  bool m_free_valid = false;
+  bool m_supercover = false;
+  std::uint8_t m_npending = 0, m_ipending = 0;
+  int m_dims[3] = {0, 0, 0};
+  int m_v[3] = {0, 0, 0};    // current voxel (6: the walk's state)
+  int m_s[3] = {0, 0, 0};    // sign(u_b)
+  int m_rem[3] = {0, 0, 0};  // 6: crossings left on each axis before the grid or segment end
+  bool m_seg_limited[3] = {false, false, false};
+  Wide m_e[3] = {0, 0, 0};  // 6: (2n_i+1)|U_j| − (2n_j+1)|U_i| for (i,j) = xy, xz, yz
+  Wide m_de[3][3] = {};     // 6: change of m_e when axis m steps
+  // 26-line (26 and Mixed): driving axis, minor axes, Bresenham error terms.
+  int m_a = 0, m_b[2] = {1, 2};
+  int m_t = 0, m_t_last = 0;  // current slice; 26: last slice, Mixed: last 26-step slice
+  int m_line[2] = {0, 0};     // Mixed: minor coordinates of L(m_t)
+  Wide m_r[2] = {0, 0};
+  Wide m_w[2] = {0, 0};      // 2|U_b| for the minor axes
+  Wide m_two_a = 0;          // 2|U_a|
+  bool m_has_final = false;  // 26 point target: voxel containing c_is still to append
+  Coord m_final{};
+  const std::uint8_t* m_near = nullptr;
+  std::ptrdiff_t m_stride[3] = {1, 0, 0};
+  int m_free_at[3] = {0, 0, 0};
+  Coord m_pending[7] = {};
 };
 
 /// Range adaptor: `for (Coord q : ray_voxels(p, target, dims, options)) ...`.
@@ -110,8 +183,12 @@ inline RayRange ray_voxels(Coord p, const RayTarget& target, const std::array<in
   return RayRange(p, target, dims, options, near);
 }
 
-/// Parse "6", "26", "mixed" (and "6s" / "6-supercover" for Six with Supercover ties).
+/// Parse "6", "26", "mixed" (and "6s" / "6-supercover" for Six with Supercover ties,
+/// "mixed-6s" / "mixed-supercover" for Mixed with Supercover ties).
+/// \throws InvalidInput naming the accepted values.
 RayOptions parse_ray_options(const std::string& text);
+/// Canonical name: "6", "6s", "26", "mixed", "mixed-6s" (ties are irrelevant for 26);
+/// parse_ray_options(to_string(o)) == o up to that.
 std::string to_string(const RayOptions& options);
 
 }  // namespace vox

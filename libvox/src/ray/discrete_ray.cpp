@@ -1,0 +1,501 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "vox/ray/discrete_ray.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace vox {
+namespace {
+
+__extension__ typedef __int128 Wide;
+
+// Bits allowed for |U| = |u|·2^S: the error terms stay below 4·2^116 and the end counts use
+// 2|U| + 2^S, all far from the 127-bit limit.
+constexpr int kMaxBits = 116;
+
+/// x = m·2^e exactly, m odd (or x = m = 0).
+struct Dyadic {
+  std::int64_t m = 0;
+  int e = 0;
+};
+
+Dyadic decompose(double x) {
+  if (x == 0.0) return {};
+  int e = 0;
+  const double f = std::frexp(x, &e);  // x = f·2^e, 1/2 <= |f| < 1; f·2^53 is an integer
+  const auto m = static_cast<std::int64_t>(std::ldexp(f, 53));
+  const int tz = std::countr_zero(static_cast<std::uint64_t>(m < 0 ? -m : m));
+  return {m >> tz, e - 53 + tz};
+}
+
+/// x·2^k, rounded toward −∞ when k < 0. The caller guarantees no overflow.
+Wide shift(Wide x, int k) {
+  if (k >= 0) return x * (Wide(1) << k);
+  if (k <= -127) return x < 0 ? -1 : 0;
+  return x >> (-k);
+}
+
+/// Exponent E with |x| < 2^E (x != 0).
+int bits_of(long double x) {
+  int e = 0;
+  (void)std::frexp(std::fabs(x), &e);
+  return e;
+}
+
+struct Converted {
+  Wide U[3] = {0, 0, 0};
+  int S = 0;  // u = U / 2^S (point targets: S >= 0)
+  bool exact = true;
+  bool is_point = false;
+  bool zero = true;
+};
+
+/// u_b = x_b − q_b exactly as integers U_b = u_b·2^S (see the header: negligible components
+/// are dropped, and a point target needing more than kMaxBits bits is rounded).
+Converted convert(const double x[3], const int q[3], bool is_point) {
+  Converted out;
+  out.is_point = is_point;
+  long double ua[3], amax = 0;
+  for (int b = 0; b < 3; ++b) {
+    ua[b] = static_cast<long double>(x[b]) - static_cast<long double>(q[b]);
+    amax = std::max(amax, std::fabs(ua[b]));
+  }
+  if (amax == 0) return out;  // x == q exactly: long double subtraction is exact-or-nonzero
+  out.zero = false;
+  bool keep[3];
+  Dyadic d[3];
+  int S = is_point ? 0 : INT_MIN;
+  long double magnitude = amax;
+  for (int b = 0; b < 3; ++b) {
+    // |u_b| < 2^-40·max|u|: over fewer than 2^31 slices it never moves the ray (header).
+    keep[b] = ua[b] != 0 && std::fabs(ua[b]) >= std::ldexp(amax, -40);
+    if (!keep[b]) continue;
+    d[b] = decompose(x[b]);
+    if (x[b] != 0.0) S = std::max(S, -d[b].e);
+    magnitude = std::max({magnitude, std::fabs(static_cast<long double>(x[b])),
+                          std::fabs(static_cast<long double>(q[b]))});
+  }
+  const int E = bits_of(magnitude);
+  if (E + S > kMaxBits) {
+    out.exact = false;
+    if (is_point && bits_of(amax) <= 60) {
+      S = kMaxBits - E;
+    } else {
+      // Astronomically far point: the segment is a half-line for any grid; keep ratios only.
+      out.is_point = false;
+      const int Ea = bits_of(amax);
+      for (int b = 0; b < 3; ++b)
+        out.U[b] = keep[b] ? static_cast<Wide>(std::llround(std::ldexp(ua[b], 62 - Ea))) : 0;
+      out.S = 0;
+      return out;
+    }
+  }
+  for (int b = 0; b < 3; ++b) out.U[b] = keep[b] ? shift(d[b].m, d[b].e + S) - shift(q[b], S) : 0;
+  out.S = S;
+  return out;
+}
+
+Wide wabs(Wide x) {
+  return x < 0 ? -x : x;
+}
+
+int clamp_int(Wide x) {
+  return x > INT_MAX ? INT_MAX : static_cast<int>(x);
+}
+
+/// Number of crossings of an axis within the segment τ ∈ [0, 1] for |u_b| = A / 2^S:
+/// crossings n with n + 1/2 <= |u_b| (closed) or n + 1/2 < |u_b| (open).
+Wide crossings(Wide A, int S, bool closed) {
+  const Wide num = 2 * A + (Wide(1) << S);  // 2|u_b|·2^S + 2^S
+  const Wide count = num >> (S + 1);        // ⌊|u_b| + 1/2⌋
+  if (closed) return count;
+  const Wide mask = (Wide(2) << S) - 1;
+  return (num & mask) == 0 ? count - 1 : count;
+}
+
+bool finite3(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+std::string vec_text(const Vec3& v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "(" << v.x() << "," << v.y() << "," << v.z() << ")";
+  return s.str();
+}
+
+}  // namespace
+
+DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int, 3>& dims,
+                         const RayOptions& options, const Grid3<std::uint8_t>* near) {
+  double x[3];
+  int q[3] = {0, 0, 0};
+  if (target.is_point) {
+    if (!finite3(target.point_is))
+      throw InvalidInput("discrete ray: non-finite target point " + vec_text(target.point_is));
+    for (int b = 0; b < 3; ++b) x[b] = target.point_is[b], q[b] = p[b];
+  } else {
+    if (!finite3(target.direction))
+      throw InvalidInput("discrete ray: non-finite direction " + vec_text(target.direction));
+    if (target.direction.isZero(0.0)) throw InvalidInput("discrete ray: zero direction");
+    for (int b = 0; b < 3; ++b) x[b] = target.direction[b];
+  }
+  const bool mixed = options.model == RayModel::Mixed && near != nullptr;
+  if (mixed && (near->spec().dims != dims))
+    throw InvalidInput("discrete ray: the near mask's dims differ from the grid's");
+
+  for (int b = 0; b < 3; ++b) m_dims[b] = dims[b], m_v[b] = p[b];
+  const GridSpec box{dims};
+  if (!box.contains(p)) return;  // Done: p outside the grid
+  const Converted c = convert(x, q, target.is_point);
+  if (c.zero) return;  // point target at p
+  m_exact = c.exact;
+
+  Wide A[3];
+  for (int b = 0; b < 3; ++b) {
+    A[b] = wabs(c.U[b]);
+    m_s[b] = c.U[b] > 0 ? 1 : (c.U[b] < 0 ? -1 : 0);
+  }
+  // Driving axis (26 and Mixed): argmax |u_b|, ties to the lowest axis.
+  m_a = 0;
+  for (int b = 1; b < 3; ++b)
+    if (A[b] > A[m_a]) m_a = b;
+  m_b[0] = m_a == 0 ? 1 : 0;
+  m_b[1] = m_a == 2 ? 1 : 2;
+  m_two_a = 2 * A[m_a];
+  for (int i = 0; i < 2; ++i) m_w[i] = 2 * A[m_b[i]];
+
+  if (options.model == RayModel::TwentySix) {
+    m_mode = Mode::Line26;
+    // Minor offset ⌊(2U_b·t + A)/(2A)⌋ (round half up): Bresenham on its magnitude
+    // ⌊(2|U_b|t + A − δ)/(2A)⌋, δ = 1 for U_b < 0; the step fires when the term reaches 0.
+    for (int i = 0; i < 2; ++i) m_r[i] = -A[m_a] - (c.U[m_b[i]] < 0 ? 1 : 0);
+    m_t = 0;
+    m_t_last = INT_MAX;
+    if (c.is_point) {
+      // rhu(c_b) − p_b = sign·(open or closed crossing count), see the header.
+      for (int b = 0; b < 3; ++b) {
+        const Wide n = crossings(A[b], c.S, c.U[b] > 0);
+        const Wide f = p[b] + m_s[b] * std::min<Wide>(n, Wide(1) << 40);
+        m_final[b] = f > INT_MAX ? INT_MAX : (f < INT_MIN ? INT_MIN : static_cast<int>(f));
+      }
+      m_t_last = clamp_int(crossings(A[m_a], c.S, c.U[m_a] > 0));
+      m_has_final = true;
+    }
+    return;
+  }
+
+  m_supercover = options.ties == TiePolicy::Supercover;
+  m_mode = mixed ? Mode::Mixed : (m_supercover ? Mode::Walk6s : Mode::Walk6);
+  // Sect. "6": crossing parameters τ_b(n) = (2n+1)/(2|U_b|) compared pairwise without
+  // division: e_ij = (2n_i+1)|U_j| − (2n_j+1)|U_i| has the sign of τ_i − τ_j and stays within
+  // a few max|U| (Bresenham-like), so 128 bits are plenty.
+  const Wide W[3] = {2 * A[0], 2 * A[1], 2 * A[2]};
+  m_e[0] = A[1] - A[0];
+  m_e[1] = A[2] - A[0];
+  m_e[2] = A[2] - A[1];
+  const Wide de[3][3] = {{W[1], W[2], 0}, {-W[0], 0, W[2]}, {0, -W[0], -W[1]}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m_de[i][j] = de[i][j];
+  for (int b = 0; b < 3; ++b) {
+    if (m_s[b] == 0) continue;  // never chosen: its e terms say "later" (τ = ∞)
+    const int grid = m_s[b] > 0 ? dims[b] - 1 - p[b] : p[b];
+    const int seg =
+        c.is_point ? clamp_int(crossings(A[b], c.S, m_supercover || m_s[b] > 0)) : INT_MAX;
+    m_rem[b] = std::min(grid, seg);
+    m_seg_limited[b] = seg <= grid;
+  }
+  for (int b = 0; b < 3; ++b)
+    if (m_s[b] != 0 && m_rem[b] == 0 && m_seg_limited[b]) make_infinite(b);
+
+  if (mixed) {
+    // L(t): the 6-walk voxel just before slice t, i.e. minor offsets rounded half toward p:
+    // magnitude ⌊(2|U_b|t + A − 1)/(2A)⌋ for both signs.
+    for (int i = 0; i < 2; ++i) {
+      m_r[i] = -A[m_a] - 1;
+      m_line[i] = p[m_b[i]];
+    }
+    m_t = 0;
+    m_t_last = c.is_point ? clamp_int(A[m_a] >> c.S) : INT_MAX;  // slices t <= |u_a|
+    m_near = near->data().data();
+    m_stride[0] = 1;
+    m_stride[1] = dims[0];
+    m_stride[2] = static_cast<std::ptrdiff_t>(dims[0]) * dims[1];
+  }
+}
+
+void DiscreteRay::make_infinite(int m) {
+  // Axis m has no crossing left inside the segment: make every comparison prefer the other
+  // axis (as if τ_m = ∞) and freeze the terms that involve it.
+  switch (m) {
+    case 0:
+      m_de[1][0] = m_de[2][1] = 0;
+      m_e[0] = m_e[1] = 1;
+      break;
+    case 1:
+      m_de[0][0] = m_de[2][2] = 0;
+      m_e[0] = -1;
+      m_e[2] = 1;
+      break;
+    default:
+      m_de[0][1] = m_de[1][2] = 0;
+      m_e[1] = m_e[2] = -1;
+      break;
+  }
+}
+
+inline int DiscreteRay::choose() const {
+  // Smallest next crossing parameter; ties to the lowest axis (FixedAxisOrder).
+  return (m_e[0] <= 0 && m_e[1] <= 0) ? 0 : (m_e[2] <= 0 ? 1 : 2);
+}
+
+inline void DiscreteRay::step6(int m) {
+  m_v[m] += m_s[m];
+  --m_rem[m];
+  m_e[0] += m_de[m][0];
+  m_e[1] += m_de[m][1];
+  m_e[2] += m_de[m][2];
+  if (m_rem[m] == 0 && m_seg_limited[m]) [[unlikely]]
+    make_infinite(m);
+}
+
+int DiscreteRay::tie_block(int m) {
+  int mask = 1 << m;
+  if (m == 0) {
+    if (m_e[0] == 0) mask |= 2;
+    if (m_e[1] == 0) mask |= 4;
+  } else if (m == 1 && m_e[2] == 0) {
+    mask |= 4;
+  }
+  if (mask == (1 << m)) return 0;
+  // Tied axes never include one made infinite (its terms are ±1), so m_rem == 0 here means
+  // that step leaves the grid.
+  int ok = 0;
+  for (int b = 0; b < 3; ++b)
+    if ((mask >> b & 1) && m_rem[b] > 0) ok |= 1 << b;
+  m_npending = m_ipending = 0;
+  for (int sub = 1; sub < 8; ++sub) {
+    if ((sub & ~mask) != 0 || (sub & ~ok) != 0) continue;
+    Coord q{m_v[0], m_v[1], m_v[2]};
+    for (int b = 0; b < 3; ++b)
+      if (sub >> b & 1) q[b] += m_s[b];
+    m_pending[m_npending++] = q;
+  }
+  if (ok == mask) {
+    for (int b = 0; b < 3; ++b)
+      if (mask >> b & 1) step6(b);
+  } else {
+    m_stop_after_pending = true;
+  }
+  return mask;
+}
+
+bool DiscreteRay::pop_pending(Coord& out) {
+  out = m_pending[m_ipending++];
+  if (m_ipending == m_npending) {
+    m_ipending = m_npending = 0;
+    if (m_stop_after_pending) m_mode = Mode::Done;
+  }
+  return true;
+}
+
+bool DiscreteRay::next26(Coord& out) {
+  if (m_t == m_t_last) {
+    const Coord cur{m_v[0], m_v[1], m_v[2]};
+    m_mode = Mode::Done;
+    if (m_has_final && m_final != cur &&
+        GridSpec{{m_dims[0], m_dims[1], m_dims[2]}}.contains(m_final)) {
+      out = m_final;
+      return true;
+    }
+    return false;
+  }
+  ++m_t;
+  m_v[m_a] += m_s[m_a];
+  for (int i = 0; i < 2; ++i) {
+    m_r[i] += m_w[i];
+    if (m_r[i] >= 0) {
+      m_v[m_b[i]] += m_s[m_b[i]];
+      m_r[i] -= m_two_a;
+    }
+  }
+  if (static_cast<unsigned>(m_v[0]) >= static_cast<unsigned>(m_dims[0]) ||
+      static_cast<unsigned>(m_v[1]) >= static_cast<unsigned>(m_dims[1]) ||
+      static_cast<unsigned>(m_v[2]) >= static_cast<unsigned>(m_dims[2])) {
+    m_mode = Mode::Done;
+    return false;
+  }
+  out = Coord{m_v[0], m_v[1], m_v[2]};
+  return true;
+}
+
+bool DiscreteRay::next6(Coord& out) {
+  const int m = choose();
+  if (m_rem[m] == 0) {
+    m_mode = Mode::Done;
+    return false;
+  }
+  step6(m);
+  out = Coord{m_v[0], m_v[1], m_v[2]};
+  return true;
+}
+
+bool DiscreteRay::next6s(Coord& out) {
+  if (m_npending) return pop_pending(out);
+  const int m = choose();
+  // A tie may list block voxels inside the grid even when axis m leaves it.
+  if (tie_block(m) == 0) {
+    if (m_rem[m] == 0) {
+      m_mode = Mode::Done;
+      return false;
+    }
+    step6(m);
+    out = Coord{m_v[0], m_v[1], m_v[2]};
+    return true;
+  }
+  if (m_npending == 0) {
+    m_mode = Mode::Done;
+    return false;
+  }
+  return pop_pending(out);
+}
+
+void DiscreteRay::advance_line() {
+  ++m_t;
+  for (int i = 0; i < 2; ++i) {
+    m_r[i] += m_w[i];
+    if (m_r[i] >= 0) {
+      m_line[i] += m_s[m_b[i]];
+      m_r[i] -= m_two_a;
+    }
+  }
+}
+
+bool DiscreteRay::box_empty(const int lo_in[3], const int hi_in[3]) const {
+  int lo[3], hi[3];
+  for (int b = 0; b < 3; ++b) {
+    lo[b] = std::max(lo_in[b], 0);
+    hi[b] = std::min(hi_in[b], m_dims[b] - 1);
+    if (lo[b] > hi[b]) return true;
+  }
+  unsigned acc = 0;
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j) {
+      const std::uint8_t* row = m_near + k * m_stride[2] + j * m_stride[1];
+      for (int i = lo[0]; i <= hi[0]; ++i) acc |= row[i];
+    }
+  return acc == 0;
+}
+
+bool DiscreteRay::block_free() {
+  int lo[3], hi[3];
+  if (m_free_valid) {
+    int d[3], dmax = 0;
+    for (int b = 0; b < 3; ++b) {
+      d[b] = m_v[b] - m_free_at[b];
+      dmax = std::max(dmax, std::abs(d[b]));
+    }
+    if (dmax == 0) return true;
+    if (dmax == 1) {
+      // The block moved by d: only its new faces (plane v_b + d_b for d_b != 0) are unknown.
+      for (int b = 0; b < 3; ++b) {
+        if (d[b] == 0) continue;
+        for (int c = 0; c < 3; ++c) lo[c] = m_v[c] - 1, hi[c] = m_v[c] + 1;
+        lo[b] = hi[b] = m_v[b] + d[b];
+        if (!box_empty(lo, hi)) {
+          m_free_valid = false;
+          return false;
+        }
+      }
+      for (int b = 0; b < 3; ++b) m_free_at[b] = m_v[b];
+      return true;
+    }
+  }
+  for (int c = 0; c < 3; ++c) lo[c] = m_v[c] - 1, hi[c] = m_v[c] + 1;
+  m_free_valid = box_empty(lo, hi);
+  if (m_free_valid)
+    for (int b = 0; b < 3; ++b) m_free_at[b] = m_v[b];
+  return m_free_valid;
+}
+
+bool DiscreteRay::next_mixed(Coord& out) {
+  if (m_npending) return pop_pending(out);
+  if (m_t < m_t_last && m_v[m_b[0]] == m_line[0] && m_v[m_b[1]] == m_line[1] && block_free()) {
+    // 26-step from L(t) to L(t+1): its crossings lie in [τ_t, τ_t+1), at most one per axis.
+    advance_line();
+    const bool d0 = m_line[0] != m_v[m_b[0]], d1 = m_line[1] != m_v[m_b[1]];
+    if (m_rem[m_a] == 0 || (d0 && m_rem[m_b[0]] == 0) || (d1 && m_rem[m_b[1]] == 0)) {
+      m_mode = Mode::Done;  // L(t+1) is outside the grid
+      return false;
+    }
+    step6(m_a);
+    if (d0) step6(m_b[0]);
+    if (d1) step6(m_b[1]);
+    out = Coord{m_v[0], m_v[1], m_v[2]};
+    return true;
+  }
+  const int m = choose();
+  if (m_supercover) {
+    if (const int mask = tie_block(m)) {
+      if (!m_stop_after_pending && (mask >> m_a & 1)) advance_line();
+      if (m_npending == 0) {
+        m_mode = Mode::Done;
+        return false;
+      }
+      return pop_pending(out);
+    }
+  }
+  if (m_rem[m] == 0) {
+    m_mode = Mode::Done;
+    return false;
+  }
+  step6(m);
+  if (m == m_a) advance_line();
+  out = Coord{m_v[0], m_v[1], m_v[2]};
+  return true;
+}
+
+bool DiscreteRay::next(Coord& out) {
+  switch (m_mode) {
+    case Mode::Line26:
+      return next26(out);
+    case Mode::Walk6:
+      return next6(out);
+    case Mode::Walk6s:
+      return next6s(out);
+    case Mode::Mixed:
+      return next_mixed(out);
+    case Mode::Done:
+      break;
+  }
+  return false;
+}
+
+RayOptions parse_ray_options(const std::string& text) {
+  if (text == "26") return {RayModel::TwentySix, TiePolicy::FixedAxisOrder};
+  if (text == "6") return {RayModel::Six, TiePolicy::FixedAxisOrder};
+  if (text == "6s" || text == "6-supercover") return {RayModel::Six, TiePolicy::Supercover};
+  if (text == "mixed") return {RayModel::Mixed, TiePolicy::FixedAxisOrder};
+  if (text == "mixed-6s" || text == "mixed-supercover")
+    return {RayModel::Mixed, TiePolicy::Supercover};
+  throw InvalidInput("rays: expected 6, 6s, 26, mixed or mixed-6s, got '" + text + "'");
+}
+
+std::string to_string(const RayOptions& o) {
+  const bool s = o.ties == TiePolicy::Supercover;
+  switch (o.model) {
+    case RayModel::TwentySix:
+      return "26";
+    case RayModel::Six:
+      return s ? "6s" : "6";
+    case RayModel::Mixed:
+      return s ? "mixed-6s" : "mixed";
+  }
+  return "26";
+}
+
+}  // namespace vox
