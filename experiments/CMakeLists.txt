@@ -1,8 +1,66 @@
-# The `vox` command-line program and the benchmarks.
+# The `vox` command-line program, the experiment harness and the benchmarks.
+
+# --- experiment harness (config schema, sweeps, runner, merge): a library the tests link ----
+# Library versions known at configure time, recorded in every meta.json.
+# OpenMesh's CMake config sets no version variable: read OM_VERSION (0xMMmmpp) from its header.
+if(NOT DEFINED OpenMesh_VERSION AND TARGET OpenMeshCore)
+  get_target_property(om_inc OpenMeshCore INTERFACE_INCLUDE_DIRECTORIES)
+  foreach(dir ${om_inc})
+    if(EXISTS "${dir}/OpenMesh/Core/System/config.h")
+      file(STRINGS "${dir}/OpenMesh/Core/System/config.h" om_line REGEX "^#define OM_VERSION 0x")
+      if(om_line MATCHES "0x([0-9a-fA-F])([0-9a-fA-F][0-9a-fA-F])([0-9a-fA-F][0-9a-fA-F])")
+        math(EXPR om_major "0x${CMAKE_MATCH_1}")
+        math(EXPR om_minor "0x${CMAKE_MATCH_2}")
+        math(EXPR om_patch "0x${CMAKE_MATCH_3}")
+        set(OpenMesh_VERSION "${om_major}.${om_minor}.${om_patch}")
+      endif()
+    endif()
+  endforeach()
+endif()
+set(VOX_VERSIONS_JSON "{")
+foreach(pkg libvox CGAL Eigen3 OpenMesh TBB yaml-cpp fmt CLI11 PNG ZLIB)
+  if(pkg STREQUAL "libvox")
+    set(ver "${PROJECT_VERSION}")
+  elseif(DEFINED ${pkg}_VERSION)
+    set(ver "${${pkg}_VERSION}")
+  elseif(DEFINED ${pkg}_VERSION_STRING)
+    set(ver "${${pkg}_VERSION_STRING}")
+  else()
+    set(ver "unknown")
+  endif()
+  string(APPEND VOX_VERSIONS_JSON "\\\"${pkg}\\\": \\\"${ver}\\\", ")
+endforeach()
+string(APPEND VOX_VERSIONS_JSON
+  "\\\"compiler\\\": \\\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\\\", "
+  "\\\"build_type\\\": \\\"${CMAKE_BUILD_TYPE}\\\"}")
+configure_file(harness/build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/harness/build_info.hpp @ONLY)
+
+# The canonical configs are embedded in the program (`vox run` works from any folder); editing
+# one re-runs CMake so the copy stays current.
+file(GLOB VOX_CONFIG_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/configs/*.yaml)
+set(VOX_EMBEDDED_CONFIGS "")
+foreach(cfg ${VOX_CONFIG_FILES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${cfg})
+  file(READ ${cfg} text)
+  get_filename_component(stem ${cfg} NAME_WE)
+  string(APPEND VOX_EMBEDDED_CONFIGS "      {\"${stem}\", R\"VOXCFG(${text})VOXCFG\"},\n")
+endforeach()
+configure_file(harness/embedded_configs.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/harness/embedded_configs.cpp @ONLY)
+
+file(GLOB VOX_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
+add_library(vox_harness STATIC ${VOX_HARNESS_SOURCES}
+            ${CMAKE_CURRENT_BINARY_DIR}/harness/embedded_configs.cpp)
+target_include_directories(vox_harness
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/harness)
+target_link_libraries(vox_harness PUBLIC vox::vox PRIVATE yaml-cpp)
+vox_warnings(vox_harness)
+
+# --- the program ----------------------------------------------------------------------------
 file(GLOB VOX_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(vox ${VOX_CLI_SOURCES})
 target_include_directories(vox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vox PRIVATE vox::vox CLI11::CLI11 fmt::fmt yaml-cpp)
+target_link_libraries(vox PRIVATE vox::vox vox_harness CLI11::CLI11 fmt::fmt yaml-cpp)
 vox_warnings(vox)
 
 if(VOX_BUILD_BENCH)

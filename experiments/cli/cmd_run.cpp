@@ -1,41 +1,90 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `vox run`: the main job. Until the experiment harness lands, it voxelizes the paper's
-// two-sphere scene (Fig. 6), prints its topology report and the visibility summary of the
-// paper's method for an orthographic and a perspective view.
+// `vox run [CONFIG] [--out DIR] [--shard I/N] [--force]`: run an experiment config (a file, or
+// a canonical name such as paper-fig6) into results/<name>/. Without CONFIG: the main job,
+// paper-fig6, paper-fig7 and normals. The work is done by experiments/harness (runner.hpp).
 
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "common.hpp"
-#include "visible.hpp"
+#include "config.hpp"
+#include "runner.hpp"
 
 namespace vox::cli {
 
+namespace {
+
+struct RunArgs {
+  std::string config, out, shard;
+  bool force = false, no_plots = false, quiet = false;
+};
+
+void parse_shard(const std::string& s, int& i, int& n) {
+  const auto slash = s.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(s);
+    std::size_t a = 0, b = 0;
+    i = std::stoi(s.substr(0, slash), &a);
+    n = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument(s);
+  } catch (const std::logic_error&) {
+    throw InvalidInput("--shard: expected I/N (e.g. 0/4), got '" + s + "'");
+  }
+  if (n < 1 || i < 0 || i >= n) throw InvalidInput("--shard: expected 0 <= I < N, got '" + s + "'");
+}
+
+}  // namespace
+
 Runner add_run(CLI::App& app) {
-  auto* sub = app.add_subcommand("run", "Run the main job (default: the paper's two-sphere scene)");
-  auto config = std::make_shared<std::string>();
-  sub->add_option("config", *config, "Experiment config (not yet supported: default job only)");
+  auto* sub = app.add_subcommand(
+      "run",
+      "Run an experiment config into results/<name>/ (default: paper-fig6, paper-fig7, "
+      "normals)");
+  auto a = std::make_shared<RunArgs>();
+  sub->add_option("config", a->config,
+                  "Config file, or a canonical name (paper-fig6, paper-fig7, normals, scaling)");
+  sub->add_option("--out", a->out,
+                  "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/; "
+                  "without CONFIG: DIR/<name>/)");
+  sub->add_option("--shard", a->shard, "Run only the cells with index % N == I");
+  sub->add_flag("--force", a->force, "Recompute cells that are already finished");
+  sub->add_flag("--no-plots", a->no_plots, "Do not run experiments/plot.py");
+  sub->add_flag("--quiet", a->quiet, "No progress lines");
   return [=]() {
-    if (!config->empty())
-      throw InvalidInput(*config + ": experiment configs are not supported yet");
-    SceneArgs args;
-    args.sources = {"paper:two-spheres"};
+    int si = 0, sn = 1;
+    if (!a->shard.empty()) parse_shard(a->shard, si, sn);
+    std::vector<std::string> names;
+    if (a->config.empty())
+      names = {"paper-fig6", "paper-fig7", "normals"};
+    else
+      names = {a->config};
     Stopwatch sw;
-    LoadedScene ls = load_scene(args);
-    std::printf("== paper:two-spheres (Fig. 6), %d^3, border6 ==\n", ls.scene.spec().dims[0]);
-    print_topology(ls, false, 3);
-    for (const char* cam : {"ortho", "persp"}) {
-      ViewArgs v;
-      if (std::string(cam) == "ortho") v.ortho = "0,0,-1";
-      else v.persp = "0.5,0.5,3";
-      v.normals = "true";
-      for (const char* crit : {"halfspace", "strict", "tangent"}) {
-        v.criterion = crit;
-        std::printf("\n");
-        print_view_summary(compute_view(ls, v));
-      }
+    for (const auto& name : names) {
+      const harness::Config cfg = harness::load_config(name);
+      harness::RunOptions opt;
+      const std::string shard_dir =
+          sn > 1 ? "shard-" + std::to_string(si) + "-of-" + std::to_string(sn) : "";
+      if (a->out.empty())
+        opt.out = std::filesystem::path("results") / cfg.name / shard_dir;
+      else if (a->config.empty())
+        opt.out = std::filesystem::path(a->out) / cfg.name / shard_dir;
+      else
+        opt.out = a->out;
+      opt.shard_index = si;
+      opt.shard_count = sn;
+      opt.force = a->force;
+      opt.plots = !a->no_plots;
+      opt.progress = !a->quiet;
+      const harness::RunReport rep = harness::run_experiment(cfg, opt);
+      for (const auto& n : rep.notes) std::printf("note: %s\n", n.c_str());
+      std::printf("%s: %zu cells (%zu computed, %zu already finished) in %.1f s -> %s\n",
+                  cfg.name.c_str(), rep.cells, rep.computed, rep.skipped, rep.seconds,
+                  opt.out.string().c_str());
+      std::fflush(stdout);
     }
-    std::printf("\ndone in %.2f s\n", sw.seconds());
+    if (names.size() > 1) std::printf("done in %.1f s\n", sw.seconds());
     return 0;
   };
 }

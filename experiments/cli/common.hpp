@@ -64,5 +64,6 @@ Runner add_voxelize(CLI::App& app);
 Runner add_check(CLI::App& app);
 Runner add_visible(CLI::App& app);
 Runner add_run(CLI::App& app);
+Runner add_merge(CLI::App& app);
 
 }  // namespace vox::cli

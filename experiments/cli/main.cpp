@@ -7,6 +7,7 @@
 #include <map>
 
 #include "common.hpp"
+#include "visible.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"vox — visible points of discrete surfaces (Thürmer, Pousset, Braquelaire 2000)"};
@@ -16,7 +17,10 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_voxelize(app));
   reg(vox::cli::add_check(app));
   reg(vox::cli::add_visible(app));
+  reg(vox::cli::add_compare(app));
+  reg(vox::cli::add_render(app));
   reg(vox::cli::add_run(app));
+  reg(vox::cli::add_merge(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
