@@ -739,6 +739,33 @@ TEST(DiscreteRay, MixedIsSixWithEmptySpaceLeftOut) {
   EXPECT_GT(skipped, 1000);  // the 26-steps do happen
 }
 
+TEST(DiscreteRay, Dilate26MatchesBlockTest) {
+  const Dims d{9, 7, 8};
+  const auto mask = random_mask(d, 0.03, 5);
+  const auto dil = dilate26(mask);
+  for (std::size_t i = 0; i < mask.size(); ++i)
+    ASSERT_EQ(dil[i] != 0, !block_empty(mask, mask.spec().coord(i))) << i;
+}
+
+TEST(DiscreteRay, MixedWithDilatedMaskIsTheSame) {
+  const Dims d{16, 14, 15};
+  for (int n = 0; n < 300; ++n) {
+    const auto mask = random_mask(d, std::array{0.002, 0.01, 0.05}[n % 3], 1000 + n);
+    const auto dil = dilate26(mask);
+    const Coord p = random_voxel(d);
+    const RayTarget t =
+        n % 2
+            ? RayTarget::toward_point(Vec3(dyadic(-3, 18, 4), dyadic(-3, 17, 4), dyadic(-3, 18, 4)))
+            : RayTarget::along(random_unit());
+    for (TiePolicy ties : {TiePolicy::FixedAxisOrder, TiePolicy::Supercover}) {
+      RayOptions o{RayModel::Mixed, ties};
+      const auto plain = walk(p, t, d, o, &mask);
+      o.near_is_dilated = true;
+      ASSERT_EQ(walk(p, t, d, o, &dil), plain);
+    }
+  }
+}
+
 TEST(RayOptions, ParseAndToStringRoundTrip) {
   for (const char* s : {"6", "6s", "26", "mixed", "mixed-6s"})
     EXPECT_EQ(to_string(parse_ray_options(s)), s);

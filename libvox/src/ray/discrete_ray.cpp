@@ -66,13 +66,14 @@ Converted convert(const double x[3], const int q[3], bool is_point) {
   }
   if (amax == 0) return out;  // x == q exactly: long double subtraction is exact-or-nonzero
   out.zero = false;
+  const long double negligible = std::ldexp(amax, -40);
   bool keep[3];
   Dyadic d[3];
   int S = is_point ? 0 : INT_MIN;
   long double magnitude = amax;
   for (int b = 0; b < 3; ++b) {
     // |u_b| < 2^-40·max|u|: over fewer than 2^31 slices it never moves the ray (header).
-    keep[b] = ua[b] != 0 && std::fabs(ua[b]) >= std::ldexp(amax, -40);
+    keep[b] = ua[b] != 0 && std::fabs(ua[b]) >= negligible;
     if (!keep[b]) continue;
     d[b] = decompose(x[b]);
     if (x[b] != 0.0) S = std::max(S, -d[b].e);
@@ -190,6 +191,7 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
   }
 
   m_supercover = options.ties == TiePolicy::Supercover;
+  m_near_dilated = options.near_is_dilated;
   m_mode = mixed ? Mode::Mixed : (m_supercover ? Mode::Walk6s : Mode::Walk6);
   // Sect. "6": crossing parameters τ_b(n) = (2n+1)/(2|U_b|) compared pairwise without
   // division: e_ij = (2n_i+1)|U_j| − (2n_j+1)|U_i| has the sign of τ_i − τ_j and stays within
@@ -317,11 +319,11 @@ bool DiscreteRay::next26(Coord& out) {
   ++m_t;
   m_v[m_a] += m_s[m_a];
   for (int i = 0; i < 2; ++i) {
-    m_r[i] += m_w[i];
-    if (m_r[i] >= 0) {
-      m_v[m_b[i]] += m_s[m_b[i]];
-      m_r[i] -= m_two_a;
-    }
+    // Branch-free: whether a minor axis steps is data dependent (frequency |u_b|/|u_a|).
+    const Wide r = m_r[i] + m_w[i];
+    const bool fire = r >= 0;
+    m_v[m_b[i]] += fire ? m_s[m_b[i]] : 0;
+    m_r[i] = r - (fire ? m_two_a : Wide(0));
   }
   if (static_cast<unsigned>(m_v[0]) >= static_cast<unsigned>(m_dims[0]) ||
       static_cast<unsigned>(m_v[1]) >= static_cast<unsigned>(m_dims[1]) ||
@@ -367,11 +369,10 @@ bool DiscreteRay::next6s(Coord& out) {
 void DiscreteRay::advance_line() {
   ++m_t;
   for (int i = 0; i < 2; ++i) {
-    m_r[i] += m_w[i];
-    if (m_r[i] >= 0) {
-      m_line[i] += m_s[m_b[i]];
-      m_r[i] -= m_two_a;
-    }
+    const Wide r = m_r[i] + m_w[i];
+    const bool fire = r >= 0;
+    m_line[i] += fire ? m_s[m_b[i]] : 0;
+    m_r[i] = r - (fire ? m_two_a : Wide(0));
   }
 }
 
@@ -392,6 +393,7 @@ bool DiscreteRay::box_empty(const int lo_in[3], const int hi_in[3]) const {
 }
 
 bool DiscreteRay::block_free() {
+  if (m_near_dilated) return m_near[m_v[0] + m_v[1] * m_stride[1] + m_v[2] * m_stride[2]] == 0;
   int lo[3], hi[3];
   if (m_free_valid) {
     int d[3], dmax = 0;
@@ -483,6 +485,29 @@ RayOptions parse_ray_options(const std::string& text) {
   if (text == "mixed-6s" || text == "mixed-supercover")
     return {RayModel::Mixed, TiePolicy::Supercover};
   throw InvalidInput("rays: expected 6, 6s, 26, mixed or mixed-6s, got '" + text + "'");
+}
+
+Grid3<std::uint8_t> dilate26(const Grid3<std::uint8_t>& objects) {
+  // Separable: a 3-wide max along x, then y, then z.
+  const GridSpec& spec = objects.spec();
+  const int n[3] = {spec.dims[0], spec.dims[1], spec.dims[2]};
+  const std::ptrdiff_t stride[3] = {1, n[0], static_cast<std::ptrdiff_t>(n[0]) * n[1]};
+  Grid3<std::uint8_t> a(spec), b(spec);
+  for (std::size_t i = 0; i < objects.size(); ++i) a[i] = objects[i] != 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const int c[3] = {i, j, k};
+          const std::ptrdiff_t idx = i + j * stride[1] + k * stride[2];
+          std::uint8_t v = a[idx];
+          if (c[axis] > 0) v |= a[idx - stride[axis]];
+          if (c[axis] + 1 < n[axis]) v |= a[idx + stride[axis]];
+          b[idx] = v;
+        }
+    std::swap(a, b);
+  }
+  return a;
 }
 
 std::string to_string(const RayOptions& o) {

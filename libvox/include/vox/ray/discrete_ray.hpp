@@ -50,7 +50,8 @@
 ///    some voxels left out, each of them a 26-neighbour of an earlier listed voxel whose block
 ///    is empty; so it meets exactly the object voxels the 6 ray meets, in the same order.
 ///    From a voxel off the line the 6-walk continues (it reaches L(t) within one slice).
-///    near == nullptr: Mixed behaves as 6.
+///    near == nullptr: Mixed behaves as 6. With RayOptions::near_is_dilated, `near` is
+///    dilate26(objects) and the block test is one read.
 
 #include <cstdint>
 #include <iterator>
@@ -67,6 +68,9 @@ enum class TiePolicy { FixedAxisOrder, Supercover };
 struct RayOptions {
   RayModel model = RayModel::TwentySix;
   TiePolicy ties = TiePolicy::FixedAxisOrder;  ///< for Six and the 6-steps of Mixed
+  /// Mixed: `near` already holds dilate26(objects) (one read per step instead of the 3×3×3
+  /// block: ~10× faster in a large grid); same rays.
+  bool near_is_dilated = false;
 };
 
 /// Where rays go: toward a point (perspective centre, index space) or along a direction
@@ -116,6 +120,7 @@ class DiscreteRay {
   bool m_stop_after_pending = false;
   bool m_free_valid = false;
   bool m_supercover = false;
+  bool m_near_dilated = false;
   std::uint8_t m_npending = 0, m_ipending = 0;
   int m_dims[3] = {0, 0, 0};
   int m_v[3] = {0, 0, 0};    // current voxel (6: the walk's state)
@@ -182,6 +187,10 @@ inline RayRange ray_voxels(Coord p, const RayTarget& target, const std::array<in
                            const RayOptions& options, const Grid3<std::uint8_t>* near = nullptr) {
   return RayRange(p, target, dims, options, near);
 }
+
+/// near_dilated(v) = 1 iff the 3×3×3 block around v holds a voxel with objects != 0 (voxels
+/// outside the grid are empty): the mask for RayOptions::near_is_dilated. O(size), same spec.
+Grid3<std::uint8_t> dilate26(const Grid3<std::uint8_t>& objects);
 
 /// Parse "6", "26", "mixed" (and "6s" / "6-supercover" for Six with Supercover ties,
 /// "mixed-6s" / "mixed-supercover" for Mixed with Supercover ties).
