@@ -233,3 +233,38 @@ TEST(Vol, WriteRejectsIdsAbove255AndKeepsOldFile) {
 
 }  // namespace
 }  // namespace vox
+
+namespace vox {
+namespace {
+
+TEST(Vol, EveryTruncationOrByteFlipFailsCleanly) {
+  TempDir dir;
+  const Scene s = sample_scene();
+  std::mt19937 g(8);
+  for (bool compress : {false, true}) {
+    write_vol(dir / "full.vol", s, {.compress = compress});
+    const std::string full = read_bytes(dir / "full.vol");
+    const fs::path p = dir / "cut.vol";
+    auto attempt = [&](const std::string& bytes) {
+      write_bytes(p, bytes);
+      try {
+        const Scene t = read_vol(p);
+        EXPECT_EQ(t.ids.size(), t.spec().size());
+      } catch (const IoError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what();
+      }
+    };
+    for (std::size_t n = 0; n < full.size(); n += n < 250 ? 1 : 3) {
+      write_bytes(p, full.substr(0, n));
+      EXPECT_THROW(read_vol(p), IoError) << n;  // every proper prefix is incomplete
+    }
+    for (int k = 0; k < 250; ++k) {
+      std::string bytes = full;
+      bytes[g() % bytes.size()] = static_cast<char>(g());
+      attempt(bytes);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vox

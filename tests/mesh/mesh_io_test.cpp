@@ -324,3 +324,40 @@ TEST(MeshIo, MissingPathThrowsIoErrorNamingIt) {
 
 }  // namespace
 }  // namespace vox
+
+namespace vox {
+namespace {
+
+TEST(MeshIo, EveryTruncationOrByteFlipFailsCleanly) {
+  TempDir dir;
+  const TriangleMesh m = icosphere(Vec3(0.5, 0.25, -1), 0.75, 0);
+  for (const char* ext : {".off", ".obj", ".ply"}) write_mesh(dir / (std::string("full") + ext), m);
+  write_bytes(dir / "full.stl", tetra_stl("solid x"));
+  std::mt19937 g(5);
+  for (const char* ext : {".off", ".obj", ".ply", ".stl"}) {
+    SCOPED_TRACE(ext);
+    std::ifstream in(dir / (std::string("full") + ext), std::ios::binary);
+    const std::string full{std::istreambuf_iterator<char>(in), {}};
+    const fs::path p = dir / (std::string("cut") + ext);
+    auto attempt = [&](const std::string& bytes) {
+      write_bytes(p, bytes);
+      try {
+        const TriangleMesh r = read_mesh(p);
+        EXPECT_GT(r.num_faces(), 0u);
+        EXPECT_LE(r.F.maxCoeff(), static_cast<int>(r.num_vertices()) - 1);
+      } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(p.string() + ": ", 0), 0u) << e.what();
+      }
+    };
+    // Every cut in the header, then every 7th byte; random single-byte corruptions.
+    for (std::size_t n = 0; n < full.size(); n += n < 200 ? 1 : 7) attempt(full.substr(0, n));
+    for (int k = 0; k < 150; ++k) {
+      std::string bytes = full;
+      bytes[g() % bytes.size()] = static_cast<char>(g());
+      attempt(bytes);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vox
