@@ -512,6 +512,20 @@ TEST(DiscreteRay, SpaceDiagonalTies) {
   EXPECT_EQ(s.back(), (Coord{2, 2, 2}));
 }
 
+TEST(DiscreteRay, Fig2aTwentySixRaySlipsThroughADiagonalWall) {
+  // The paper's Fig. 2(a): a one-voxel diagonal wall x + y = 5 (26-connected, not
+  // 6-connected). The 26 ray along (1,1,0) visits x + y = 2, 4, 6, ... and slips through;
+  // the 6 ray meets the wall.
+  const Dims d{8, 8, 1};
+  const RayTarget t = RayTarget::along(Vec3(1, 1, 0));
+  auto hits_wall = [](const std::vector<Coord>& r) {
+    return std::any_of(r.begin(), r.end(), [](Coord q) { return q.i + q.j == 5; });
+  };
+  EXPECT_FALSE(hits_wall(walk({0, 0, 0}, t, d, k26)));
+  EXPECT_TRUE(hits_wall(walk({0, 0, 0}, t, d, k6)));
+  EXPECT_TRUE(hits_wall(walk({0, 0, 0}, t, d, k6s)));
+}
+
 TEST(DiscreteRay, SupercoverAtTheGridCorner) {
   // Leaving the grid through an edge of the box: the block voxels inside are listed.
   const Dims d{3, 3, 1};

@@ -29,9 +29,10 @@
 ///    last voxel is rhu(c_is) (unless the ray left the grid before).
 ///  - 6, FixedAxisOrder: Amanatides–Woo; when the segment leaves the current cube through an
 ///    edge or corner (several axes reach their boundary at the same parameter), step the tied
-///    axes one at a time in order x, y, z; every listed voxel is 6-adjacent to the previous
-///    one. Point target: crossing n of axis b is made iff τ < 1, or τ = 1 and u_b > 0; so the
-///    last voxel is rhu(c_is), the voxel containing c_is, as for 26.
+///    axes one at a time in order x, y, z (whatever the signs of u: mirroring an axis mirrors
+///    a half-line's ray voxel by voxel; permuting axes does not); every listed voxel is
+///    6-adjacent to the previous one. Point target: crossing n of axis b is made iff τ < 1, or τ =
+///    1 and u_b > 0; so the last voxel is rhu(c_is), the voxel containing c_is, as for 26.
 ///  - 6, Supercover: as FixedAxisOrder, but at an edge (corner) every voxel of the 2×2 (2×2×2)
 ///    block around it other than the current one is listed, each once, in binary order of
 ///    the tied axes (x; y; x+y; z; x+z; y+z; x+y+z, each moved toward the viewer); the walk
