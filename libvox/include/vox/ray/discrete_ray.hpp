@@ -15,8 +15,9 @@
 /// A component |u_b| < 2^-40·max|u| is replaced by 0: this changes nothing inside a grid of
 /// fewer than 2^31 voxels per axis. Directions are always converted exactly. A point target
 /// is converted exactly unless u needs more than 116 bits (a non-zero coordinate of c_is
-/// below ~2^-80 next to a large one, or |u| ≥ 2^60): then U is rounded (relative error
-/// < 2^-50, `is_exact()` is false).
+/// below ~2^-52 where p's coordinate is non-zero, or |u| ≥ 2^60): then U is rounded, by less
+/// than 2^-80 voxel (|u| ≥ 2^60: the ray becomes the half-line along u, relative error
+/// < 2^-60), and `is_exact()` is false.
 ///
 /// Tie and end rules (documented, tested). "Crossing n of axis b" is the boundary plane at
 /// distance n + 1/2 from p along b, reached at parameter τ = (n + 1/2)/|u_b| (the segment is
