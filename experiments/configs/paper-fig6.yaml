@@ -23,6 +23,7 @@ metrics:
   coverage_refine: 2
 images:
   pixels_per_voxel: 3
+  splat_px: 3.75
   panels:
     - name: fig6
       title: "Fig. 6: two spheres 75^3, 26-rays, true normals"

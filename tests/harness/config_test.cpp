@@ -242,7 +242,7 @@ TEST(CanonicalConfigs, EveryEmbeddedConfigParses) {
     EXPECT_FALSE(expand(c).empty()) << n;
   }
   EXPECT_EQ(expand(load_config("paper-fig6")).size(), 2u * 2 * 3);
-  EXPECT_EQ(expand(load_config("paper-fig7")).size(), 2u * 2);
+  EXPECT_EQ(expand(load_config("paper-fig7")).size(), 3u * 2);
   const std::string text = embedded_config("paper-fig6");
   std::ifstream in(std::string(VOX_SOURCE_DIR) + "/experiments/configs/paper-fig6.yaml");
   const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
