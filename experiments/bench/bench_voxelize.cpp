@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "detail/cgal_types.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
 namespace {
@@ -57,6 +58,23 @@ void BM_AllocateMask(benchmark::State& state) {
                           static_cast<std::int64_t>(spec.size()));
 }
 
+// The set-up inside BM_VoxelizeStabbing, apart: the CGAL AABB tree over the index-space
+// triangles (the grid size only scales the coordinates). items_per_second = triangles/s.
+void BM_AabbTreeBuild(benchmark::State& state) {
+  const vox::GridSpec spec = grid_for(static_cast<int>(state.range(0)));
+  vox::TriangleMesh mesh_is = sphere_mesh();
+  for (Eigen::Index v = 0; v < mesh_is.V.rows(); ++v)
+    mesh_is.V.row(v) = spec.index(mesh_is.V.row(v).transpose()).transpose();
+  for (auto _ : state) {
+    const vox::detail::TriangleList triangles = vox::detail::to_triangles(mesh_is);
+    vox::detail::TriangleTree tree(triangles.begin(), triangles.end());
+    tree.build();
+    benchmark::DoNotOptimize(tree.size());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(mesh_is.num_faces()));
+}
+
 void BM_VoxelizeStabbing(benchmark::State& state) {
   run(state, vox::VoxelizeMethod::Stabbing);
 }
@@ -67,6 +85,7 @@ void BM_VoxelizePerVoxel(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_AllocateMask)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AabbTreeBuild)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoxelizeStabbing)
     ->ArgNames({"", "threads"})
     ->ArgsProduct({{128, 256, 512}, {1, 2}})

@@ -234,8 +234,13 @@ TEST(Stabbing, MeshCrossingTheGridBoundaryIsCropped) {
   const Mask got = voxelize_mesh(mesh, spec);
   EXPECT_GT(count(got), 0u);
   EXPECT_TRUE(same_mask(got, oracle(mesh, spec)));
-  // Entirely outside: nothing.
+  // Entirely outside, also far beyond int range in index space: nothing.
   EXPECT_EQ(count(voxelize_mesh(icosphere(Vec3(5, 5, 5), 0.5, 2), spec)), 0u);
+  EXPECT_EQ(count(voxelize_mesh(icosphere(Vec3(1e12, 1, 1), 0.5, 2), spec)), 0u);
+  EXPECT_EQ(count(voxelize_mesh(icosphere(Vec3(1, -1e12, 1e12), 0.5, 2), spec)), 0u);
+  // Spanning far beyond the grid on every side: every centre is inside.
+  EXPECT_EQ(count(voxelize_mesh(box_mesh(Vec3(1, 1, 1), Vec3(1e11, 1e11, 1e11)), spec)),
+            spec.size());
 }
 
 TEST(Stabbing, ReversedInnerShellMakesHollowBall) {

@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -52,6 +53,11 @@ int sign_of(CGAL::Orientation o) {
   return static_cast<int>(o);
 }
 
+/// An integral double as int, saturated far beyond any grid (no overflow for far-away meshes).
+int to_int(double v) {
+  return static_cast<int>(std::clamp(v, -1e9, 1e9));
+}
+
 /// Sign of the edge orientation orient(a, b, p) for the perturbed point
 /// p = (j + ε, k + ε²) (y, z coordinates), ε → 0⁺. `exact` is the unperturbed sign. The
 /// first-order term is −(b.z − a.z), the second-order term (b.y − a.y); both are exact
@@ -62,30 +68,37 @@ int perturbed_edge_sign(const Point2& a, const Point2& b, int exact) {
   return b.x() > a.x() ? 1 : -1;                      // sign(b.y − a.y), y stored in x()
 }
 
-/// AABB-tree traversal for the column line {y = j, z = k}: a node is visited iff its box
-/// contains (j, k) in (y, z), exactly (the boxes hold the vertices' own doubles). Leaves are
-/// collected unfiltered; `Stabber::stab` decides each candidate exactly. Cheaper than CGAL's
-/// Segment_3 query, whose segment–box and segment–triangle tests we would redo anyway.
-struct ColumnQuery {
-  double y, z;
+/// AABB-tree traversal for the slice plane z = k: a node is visited iff its box meets the plane,
+/// exactly (the boxes hold the vertices' own doubles); leaves are kept iff the triangle's z range
+/// contains k. One such query per k-slice replaces one line query per column: the slice's
+/// triangles are then binned into their columns by their y range, and `Stabber` decides each
+/// (triangle, column) pair exactly. Same candidates as a per-column line query (up to the exact
+/// box filter), far fewer tree visits.
+struct SliceQuery {
+  double z;
 };
-class ColumnTraversal {
+class SliceTraversal {
  public:
   using Primitive = TriangleTree::Primitive;
-  explicit ColumnTraversal(std::vector<TriangleTree::Primitive_id>& out) : m_out(out) {}
+  explicit SliceTraversal(std::vector<const Triangle3*>& out) : m_out(out) {}
   bool go_further() const { return true; }
   template <class Node>
-  bool do_intersect(const ColumnQuery& q, const Node& node) const {
+  bool do_intersect(const SliceQuery& q, const Node& node) const {
     const CGAL::Bbox_3& b = node.bbox();
-    return b.ymin() <= q.y && q.y <= b.ymax() && b.zmin() <= q.z && q.z <= b.zmax();
+    return b.zmin() <= q.z && q.z <= b.zmax();
   }
-  void intersection(const ColumnQuery&, const Primitive& p) { m_out.push_back(p.id()); }
+  void intersection(const SliceQuery& q, const Primitive& p) {
+    const Triangle3& t = *p.id();
+    if (std::min({t[0].z(), t[1].z(), t[2].z()}) <= q.z &&
+        q.z <= std::max({t[0].z(), t[1].z(), t[2].z()}))
+      m_out.push_back(&t);
+  }
 
  private:
-  std::vector<TriangleTree::Primitive_id>& m_out;
+  std::vector<const Triangle3*>& m_out;
 };
 
-/// Column stabbing over an index-space triangle soup. Build once, then `stab` columns from
+/// Column stabbing over an index-space triangle soup. Build once, then `stab_slice` from
 /// any number of threads (the tree is only read).
 class Stabber {
  public:
@@ -104,10 +117,10 @@ class Stabber {
     m_tree.insert(m_triangles.begin(), m_triangles.end());
     m_tree.build();
     const auto bb = m_tree.bbox();
-    m_jlo = static_cast<int>(std::ceil(bb.ymin()));
-    m_jhi = static_cast<int>(std::floor(bb.ymax()));
-    m_klo = static_cast<int>(std::ceil(bb.zmin()));
-    m_khi = static_cast<int>(std::floor(bb.zmax()));
+    m_jlo = to_int(std::ceil(bb.ymin()));
+    m_jhi = to_int(std::floor(bb.ymax()));
+    m_klo = to_int(std::ceil(bb.zmin()));
+    m_khi = to_int(std::floor(bb.zmax()));
   }
 
   bool empty() const { return m_triangles.empty(); }
@@ -123,25 +136,60 @@ class Stabber {
     bool operator<(const Crossing& o) const { return first_after < o.first_after; }
   };
   struct Scratch {
-    std::vector<TriangleTree::Primitive_id> candidates;
+    std::vector<const Triangle3*> slice;     // triangles meeting the plane z = k
+    std::vector<std::array<int, 2>> jrange;  // their column range [ja, jb]
+    std::vector<std::size_t> offsets;        // column j's candidates: items[offsets[j − jlo] ..)
+    std::vector<const Triangle3*> items;
     std::vector<Crossing> crossings;
   };
 
-  /// Occupancy of column (j, k): row[i] = 1 iff centre (i, j, k) is inside or on the mesh.
-  /// row must hold nx zeros.
-  void stab(int j, int k, std::uint8_t* row, Scratch& s) const {
-    s.candidates.clear();
+  /// Occupancy of slice k for columns j ∈ [jlo, jhi]: slice[i + nx·j] = 1 iff centre (i, j, k)
+  /// is inside or on the mesh. The slice must hold zeros.
+  void stab_slice(int k, int jlo, int jhi, std::uint8_t* slice, Scratch& s) const {
+    s.slice.clear();
+    SliceTraversal traversal(s.slice);
+    m_tree.traversal(SliceQuery{static_cast<double>(k)}, traversal);
+    // Counting sort of the slice's triangles into the columns their y range covers (exact:
+    // j ∈ [ymin, ymax] ⇔ j ∈ [ceil(ymin), floor(ymax)]).
+    const std::size_t ncols = static_cast<std::size_t>(jhi - jlo + 1);
+    s.offsets.assign(ncols + 1, 0);
+    s.jrange.resize(s.slice.size());
+    for (std::size_t n = 0; n < s.slice.size(); ++n) {
+      const Triangle3& t = *s.slice[n];
+      const double ylo = std::ceil(std::min({t[0].y(), t[1].y(), t[2].y()}));
+      const double yhi = std::floor(std::max({t[0].y(), t[1].y(), t[2].y()}));
+      const int ja = static_cast<int>(std::clamp(ylo, double(jlo), double(jhi) + 1.0));
+      const int jb = static_cast<int>(std::clamp(yhi, double(jlo) - 1.0, double(jhi)));
+      s.jrange[n] = {ja, jb};
+      for (int j = ja; j <= jb; ++j) ++s.offsets[static_cast<std::size_t>(j - jlo) + 1];
+    }
+    for (std::size_t c = 0; c < ncols; ++c) s.offsets[c + 1] += s.offsets[c];
+    s.items.resize(s.offsets[ncols]);
+    for (std::size_t n = 0; n < s.slice.size(); ++n)
+      for (int j = s.jrange[n][0]; j <= s.jrange[n][1]; ++j)
+        s.items[s.offsets[static_cast<std::size_t>(j - jlo)]++] = s.slice[n];
+    // offsets[c] now holds the end of column c, i.e. the start of column c + 1.
+    std::size_t begin = 0;
+    for (std::size_t c = 0; c < ncols; ++c) {
+      const std::size_t end = s.offsets[c];
+      const int j = jlo + static_cast<int>(c);
+      if (end > begin)
+        stab(j, k, s.items.data() + begin, s.items.data() + end,
+             slice + static_cast<std::size_t>(m_nx) * j, s);
+      begin = end;
+    }
+  }
+
+ private:
+  /// Occupancy of column (j, k) from its candidate triangles [first, last) (those whose
+  /// (y, z) box contains (j, k)): row[i] = 1 iff centre (i, j, k) is inside or on the mesh.
+  void stab(int j, int k, const Triangle3* const* first, const Triangle3* const* last,
+            std::uint8_t* row, Scratch& s) const {
     s.crossings.clear();
-    ColumnTraversal traversal(s.candidates);
-    m_tree.traversal(ColumnQuery{static_cast<double>(j), static_cast<double>(k)}, traversal);
     const Point2 p(j, k);
-    for (const auto& it : s.candidates) {
-      const Triangle3& t = *it;
+    for (; first != last; ++first) {
+      const Triangle3& t = **first;
       const Point3 &A = t[0], &B = t[1], &C = t[2];
-      // Exact reject by the (y, z) box (leaves are not box-tested by the traversal).
-      if (std::min({A.y(), B.y(), C.y()}) > j || std::max({A.y(), B.y(), C.y()}) < j ||
-          std::min({A.z(), B.z(), C.z()}) > k || std::max({A.z(), B.z(), C.z()}) < k)
-        continue;
       const Point2 a(A.y(), A.z()), b(B.y(), B.z()), c(C.y(), C.z());
       const int o = sign_of(CGAL::orientation(a, b, c));  // = sign of the normal's x
       if (o == 0) {
@@ -169,7 +217,6 @@ class Stabber {
     if (w != 0) std::fill(row + from, row + m_nx, std::uint8_t{1});
   }
 
- private:
   /// Smallest i ∈ [0, nx] with centre (i, j, k) strictly beyond the plane crossing x_t of t
   /// along the column (nx if none). Marks row[i] when centre i lies exactly on t.
   /// Exact: sign(i − x_t) = orient3d(A, B, C, (i, j, k)) · o. The plane gives a guess, a
@@ -221,8 +268,8 @@ class Stabber {
     if (CGAL::orientation(a, q, p) != CGAL::COLLINEAR) return;
     const double xmin = std::min({t[0].x(), t[1].x(), t[2].x()});
     const double xmax = std::max({t[0].x(), t[1].x(), t[2].x()});
-    const int ilo = static_cast<int>(std::max(0.0, std::ceil(xmin)));
-    const int ihi = static_cast<int>(std::min(static_cast<double>(m_nx - 1), std::floor(xmax)));
+    const int ilo = static_cast<int>(std::clamp(std::ceil(xmin), 0.0, double(m_nx)));
+    const int ihi = static_cast<int>(std::clamp(std::floor(xmax), -1.0, double(m_nx - 1)));
     for (int i = ilo; i <= ihi; ++i)
       if (!row[i] && t.has_on(Point3(i, j, k))) row[i] = 1;
   }
@@ -244,7 +291,7 @@ Grid3<std::uint8_t> stab_all(const TriangleMesh& mesh_is, const GridSpec& spec) 
   tbb::parallel_for(tbb::blocked_range<int>(klo, khi + 1), [&](const tbb::blocked_range<int>& r) {
     Stabber::Scratch scratch;
     for (int k = r.begin(); k != r.end(); ++k)
-      for (int j = jlo; j <= jhi; ++j) stabber.stab(j, k, &mask.at({0, j, k}), scratch);
+      stabber.stab_slice(k, jlo, jhi, &mask.at({0, 0, k}), scratch);
   });
   return mask;
 }

@@ -39,7 +39,8 @@ struct FitOptions {
 GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options = {});
 
 enum class VoxelizeMethod {
-  Stabbing,  ///< one AABB-tree line query per (j,k) column, exact crossing decisions (default)
+  Stabbing,  ///< AABB tree, one plane query per k-slice, triangles binned into their (j,k)
+             ///< columns, exact crossing decisions (default)
   PerVoxel   ///< CGAL::Side_of_triangle_mesh per voxel centre (slow oracle)
 };
 
