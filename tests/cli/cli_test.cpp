@@ -20,20 +20,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct RunResult {
   int status = -1;
   std::string out, err;
 };
 
 /// Run the vox program with arguments (shell-quoted by the caller), capturing both streams.
-Run vox(const std::string& args) {
+RunResult vox(const std::string& args) {
   static int counter = 0;
   const fs::path dir = fs::temp_directory_path() / ("vox_cli_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path o = dir / ("out" + std::to_string(counter));
   const fs::path e = dir / ("err" + std::to_string(counter++));
   const std::string cmd = std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
-  Run r;
+  RunResult r;
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   auto slurp = [](const fs::path& p) {
@@ -79,7 +79,7 @@ int line_count(const std::string& s) {
 void expect_clean_failure(const std::string& input, const std::string& what) {
   TempDir t;
   const fs::path out = t / "scene.vol";
-  const Run r = vox("voxelize '" + input + "' --res 16 -o '" + out.string() + "'");
+  const RunResult r = vox("voxelize '" + input + "' --res 16 -o '" + out.string() + "'");
   EXPECT_NE(r.status, 0) << input;
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(what), std::string::npos) << "error does not name '" << what << "': " << r.err;
@@ -132,7 +132,7 @@ TEST(CliBadInput, OpenMeshAcceptedWithExplicitOption) {
   const fs::path mesh = fs::path(VOX_SHARED_MESHES) / "bad_open_cube_no_bottom.obj";
   if (!fs::exists(mesh)) GTEST_SKIP() << "shared meshes not found";
   TempDir t;
-  const Run r = vox("voxelize '" + mesh.string() + "' --res 16 --allow-open -o '" +
+  const RunResult r = vox("voxelize '" + mesh.string() + "' --res 16 --allow-open -o '" +
                     (t / "s.vol").string() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("--allow-open"), std::string::npos) << "report must say what it did";
@@ -144,7 +144,7 @@ TEST(CliBadInput, ImpossibleCamera) {
   const fs::path out = t / "p.ply";
   for (const std::string cam : {"--ortho 0,0,0", "--ortho 1,nan,0", "--ortho 1,2",
                                 "--persp 0.4,0.42,0.35"}) {  // last: inside the far sphere
-    const Run r = vox("visible paper:two-spheres --res 24 " + cam + " -o '" + out.string() + "'");
+    const RunResult r = vox("visible paper:two-spheres --res 24 " + cam + " -o '" + out.string() + "'");
     EXPECT_NE(r.status, 0) << cam;
     EXPECT_EQ(line_count(r.err), 1) << cam << ": " << r.err;
     EXPECT_FALSE(fs::exists(out));
@@ -157,7 +157,7 @@ TEST(CliBadInput, BadOptionValues) {
         "visible paper:two-spheres --ortho 0,0,-1 --rays 7",
         "visible paper:two-spheres --ortho 0,0,-1 --normals tw:r=-1",
         "visible paper:two-spheres", "check paper:none"}) {
-    const Run r = vox(args);
+    const RunResult r = vox(args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_FALSE(r.err.empty()) << args;
   }
@@ -169,7 +169,7 @@ TEST(CliVoxelize, WritesVolumeThatReadsBack) {
              "OFF\n8 12 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n0 0 4\n4 0 4\n4 4 4\n0 4 4\n"
              "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
              "3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
-  const Run r = vox("voxelize '" + (t / "box.off").string() + "' --voxel-size 0.5 -o '" +
+  const RunResult r = vox("voxelize '" + (t / "box.off").string() + "' --voxel-size 0.5 -o '" +
                     (t / "box.vol").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const Scene s = read_vol(t / "box.vol");
@@ -181,7 +181,7 @@ TEST(CliVoxelize, WritesVolumeThatReadsBack) {
 TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
   TempDir t;
   const fs::path out = t / "p.ply";
-  const Run r = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true -o '" +
+  const RunResult r = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true -o '" +
                     out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const PointsPly p = read_points_ply(out);
@@ -201,7 +201,7 @@ TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
   EXPECT_GT(visible, 50u);
   EXPECT_NE(r.out.find("visible"), std::string::npos);
   // ASCII and binary files carry the same data.
-  const Run r2 = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true --ascii -o '" +
+  const RunResult r2 = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true --ascii -o '" +
                      (t / "a.ply").string() + "'");
   ASSERT_EQ(r2.status, 0) << r2.err;
   const PointsPly a = read_points_ply(t / "a.ply");
@@ -215,7 +215,7 @@ TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
 }
 
 TEST(CliCheck, ReportsEveryCheckAsJson) {
-  const Run r = vox("check paper:two-cuboids --res 20 --json");
+  const RunResult r = vox("check paper:two-cuboids --res 20 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* name : {"o6_connected", "s26_touches_inside", "s6_touches_inside",
                            "separating(6)", "mr(26,6)", "mr(6,26)", "well_composed", "tunnels26"})

@@ -86,12 +86,14 @@ void check_camera(const ClassifiedScene& scene, const Camera& camera) {
 
 }  // namespace
 
-VisibilityIndex::VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points)
+VisibilityIndex::VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points,
+                                 bool mixed_rays)
     : point_of_voxel(scene.spec().size(), -1), occupancy(scene.spec(), 0) {
   for (std::size_t n = 0; n < points.size(); ++n)
     point_of_voxel[scene.spec().linear(points.points[n])] = static_cast<std::int32_t>(n);
   const auto& ids = scene.scene.ids.data();
   for (std::size_t v = 0; v < ids.size(); ++v) occupancy[v] = ids[v] != 0;
+  if (mixed_rays) near26 = dilate26(occupancy);
 }
 
 PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
@@ -110,7 +112,12 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
                                : RayTarget::along(r);
   const Criterion& crit = options.criterion;
   const double eps2 = options.parallel_eps * options.parallel_eps;
-  DiscreteRay ray(p, target, spec.dims, options.rays, &index.occupancy);
+  RayOptions rays = options.rays;
+  const bool mixed = rays.model == RayModel::Mixed;
+  if (mixed && index.near26.size() != spec.size())
+    throw InvalidInput("visibility: mixed rays need a VisibilityIndex built with mixed_rays");
+  rays.near_is_dilated = true;
+  DiscreteRay ray(p, target, spec.dims, rays, mixed ? &index.near26 : nullptr);
   Coord q;
   std::int32_t steps = 0;
   while (ray.next(q)) {
@@ -168,7 +175,7 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                        std::to_string(points.size()) + " surface points");
   if (!(options.parallel_eps >= 0.0)) throw InvalidInput("visibility: parallel_eps must be >= 0");
   check_camera(scene, camera);
-  const VisibilityIndex index(scene, points);
+  const VisibilityIndex index(scene, points, options.rays.model == RayModel::Mixed);
   std::vector<PointVisibility> out(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n)

@@ -56,12 +56,15 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const VisibilityOptions& options);
 
 /// Lookup structures of the plain walk, built once per scene: the surface-point index of
-/// every voxel (−1: not a surface point) and the object occupancy (the `near` mask of mixed
-/// rays). Memory: 5 bytes per voxel.
+/// every voxel (−1: not a surface point), the object occupancy, and its 26-dilation (the
+/// `near` mask of mixed rays, RayOptions::near_is_dilated). Memory: 6 bytes per voxel.
 struct VisibilityIndex {
   std::vector<std::int32_t> point_of_voxel;
   Grid3<std::uint8_t> occupancy;
-  VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points);
+  Grid3<std::uint8_t> near26;
+  /// `mixed_rays`: also build near26 (needed only for RayModel::Mixed).
+  VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points,
+                  bool mixed_rays = true);
 };
 
 /// One point, for tests and tools (same semantics as compute_visibility; the camera is not
