@@ -889,8 +889,13 @@ Config load_config(const std::string& name_or_path, const ParseOptions& options)
     for (const fs::path& dir : {fs::current_path() / "experiments" / "configs",
                                 fs::path(VOX_HARNESS_SOURCE_DIR) / "experiments" / "configs"}) {
       const fs::path f = dir / (name_or_path + ".yaml");
-      if (fs::is_regular_file(f))
-        return parse_config(slurp(f), f.string(), fs::absolute(f).parent_path(), options);
+      if (fs::is_regular_file(f)) {
+        // Name the file relative to the current folder when it is below it (portable meta.json).
+        const fs::path rel = f.lexically_relative(fs::current_path());
+        const bool below = !rel.empty() && *rel.begin() != "..";
+        return parse_config(slurp(f), below ? rel.string() : f.string(),
+                            fs::absolute(f).parent_path(), options);
+      }
     }
     const std::string text = embedded_config(name_or_path);
     if (!text.empty()) {
