@@ -532,17 +532,20 @@ class Progress {
  public:
   Progress(std::size_t total, bool enabled)
       : m_total(total), m_enabled(enabled), m_tty(::isatty(::fileno(stderr)) != 0) {}
-  void cell(std::size_t k, const std::string& label, std::size_t computed, double elapsed) {
+  /// Before a cell: `finished` cells of the total are done (the one in flight is shown as
+  /// finished + 1); `computed` of them were computed in `elapsed` seconds (the ETA's rate).
+  void cell(std::size_t finished, const std::string& label, std::size_t computed, double elapsed) {
     if (!m_enabled) return;
-    const std::size_t left = m_total - k;
+    const std::size_t left = m_total - finished;
     const double eta = computed ? elapsed / computed * static_cast<double>(left) : 0.0;
     const int e = static_cast<int>(std::lround(eta));
-    const int pct = m_total ? static_cast<int>(100 * k / m_total) : 100;
+    const int pct = m_total ? static_cast<int>(100 * finished / m_total) : 100;
+    const std::size_t shown = std::min(finished + 1, m_total);
     if (m_tty)
-      std::fprintf(stderr, "\r\033[K[%zu/%zu] %3d%% ETA %02d:%02d %s", k, m_total, pct, e / 60,
+      std::fprintf(stderr, "\r\033[K[%zu/%zu] %3d%% ETA %02d:%02d %s", shown, m_total, pct, e / 60,
                    e % 60, label.c_str());
     else
-      std::fprintf(stderr, "[%zu/%zu] %d%% ETA %02d:%02d %s\n", k, m_total, pct, e / 60, e % 60,
+      std::fprintf(stderr, "[%zu/%zu] %d%% ETA %02d:%02d %s\n", shown, m_total, pct, e / 60, e % 60,
                    label.c_str());
     std::fflush(stderr);
   }
@@ -977,7 +980,7 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
       ++rep.skipped;
       continue;
     }
-    progress.cell(k, c->label, rep.computed, work.seconds());
+    progress.cell(k - 1, c->label, rep.computed, work.seconds());
     try {
       const std::string sk = scene_key(*c);
       if (!st || st->key != sk) {
