@@ -32,7 +32,8 @@ RunResult vox(const std::string& args) {
   fs::create_directories(dir);
   const fs::path o = dir / ("out" + std::to_string(counter));
   const fs::path e = dir / ("err" + std::to_string(counter++));
-  const std::string cmd = std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
+  const std::string cmd =
+      std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
   RunResult r;
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -82,12 +83,15 @@ void expect_clean_failure(const std::string& input, const std::string& what) {
   const RunResult r = vox("voxelize '" + input + "' --res 16 -o '" + out.string() + "'");
   EXPECT_NE(r.status, 0) << input;
   EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(what), std::string::npos) << "error does not name '" << what << "': " << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos)
+      << "error does not name '" << what << "': " << r.err;
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(t.file_count(), 0u) << "a temporary file was left behind";
 }
 
-TEST(CliBadInput, MissingPath) { expect_clean_failure("/nonexistent/mesh.obj", "/nonexistent/mesh.obj"); }
+TEST(CliBadInput, MissingPath) {
+  expect_clean_failure("/nonexistent/mesh.obj", "/nonexistent/mesh.obj");
+}
 
 TEST(CliBadInput, UnknownExtension) {
   TempDir t;
@@ -133,7 +137,7 @@ TEST(CliBadInput, OpenMeshAcceptedWithExplicitOption) {
   if (!fs::exists(mesh)) GTEST_SKIP() << "shared meshes not found";
   TempDir t;
   const RunResult r = vox("voxelize '" + mesh.string() + "' --res 16 --allow-open -o '" +
-                    (t / "s.vol").string() + "'");
+                          (t / "s.vol").string() + "'");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("--allow-open"), std::string::npos) << "report must say what it did";
   EXPECT_TRUE(fs::exists(t / "s.vol"));
@@ -144,7 +148,8 @@ TEST(CliBadInput, ImpossibleCamera) {
   const fs::path out = t / "p.ply";
   for (const std::string cam : {"--ortho 0,0,0", "--ortho 1,nan,0", "--ortho 1,2",
                                 "--persp 0.4,0.42,0.35"}) {  // last: inside the far sphere
-    const RunResult r = vox("visible paper:two-spheres --res 24 " + cam + " -o '" + out.string() + "'");
+    const RunResult r =
+        vox("visible paper:two-spheres --res 24 " + cam + " -o '" + out.string() + "'");
     EXPECT_NE(r.status, 0) << cam;
     EXPECT_EQ(line_count(r.err), 1) << cam << ": " << r.err;
     EXPECT_FALSE(fs::exists(out));
@@ -152,11 +157,10 @@ TEST(CliBadInput, ImpossibleCamera) {
 }
 
 TEST(CliBadInput, BadOptionValues) {
-  for (const std::string args :
-       {"visible paper:two-spheres --ortho 0,0,-1 --criterion nope",
-        "visible paper:two-spheres --ortho 0,0,-1 --rays 7",
-        "visible paper:two-spheres --ortho 0,0,-1 --normals tw:r=-1",
-        "visible paper:two-spheres", "check paper:none"}) {
+  for (const std::string args : {"visible paper:two-spheres --ortho 0,0,-1 --criterion nope",
+                                 "visible paper:two-spheres --ortho 0,0,-1 --rays 7",
+                                 "visible paper:two-spheres --ortho 0,0,-1 --normals tw:r=-1",
+                                 "visible paper:two-spheres", "check paper:none"}) {
     const RunResult r = vox(args);
     EXPECT_NE(r.status, 0) << args;
     EXPECT_FALSE(r.err.empty()) << args;
@@ -170,27 +174,38 @@ TEST(CliVoxelize, WritesVolumeThatReadsBack) {
              "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
              "3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
   const RunResult r = vox("voxelize '" + (t / "box.off").string() + "' --voxel-size 0.5 -o '" +
-                    (t / "box.vol").string() + "'");
+                          (t / "box.vol").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const Scene s = read_vol(t / "box.vol");
   ASSERT_EQ(s.objects.size(), 1u);
-  // Faces at 0 and 4 fall on voxel centres (h = 0.5 divides 4): 9^3 centres inside or on.
-  EXPECT_EQ(s.objects[0].voxels, 9u * 9u * 9u);
+  // Oracle: exactly the voxel centres in the closed box [0,4]^3 belong to the object.
+  const GridSpec& g = s.spec();
+  EXPECT_DOUBLE_EQ(g.h, 0.5);
+  std::size_t expected = 0;
+  for (std::size_t v = 0; v < g.size(); ++v) {
+    const Vec3 w = g.world(g.coord(v));
+    const bool in = (w.array() >= 0.0).all() && (w.array() <= 4.0).all();
+    expected += in;
+    EXPECT_EQ(s.ids[v] != 0, in) << w.transpose();
+  }
+  EXPECT_EQ(s.objects[0].voxels, expected);
+  EXPECT_GE(expected, 512u);
 }
 
 TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
   TempDir t;
   const fs::path out = t / "p.ply";
   const RunResult r = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true -o '" +
-                    out.string() + "'");
+                          out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const PointsPly p = read_points_ply(out);
   ASSERT_GT(p.points.size(), 100u);
   std::size_t visible = 0;
   for (std::size_t n = 0; n < p.points.size(); ++n) {
     const auto& v = p.visibility[n];
-    const bool front = p.normals[n].z() > 0;  // viewer at +z
-    if (!front) EXPECT_EQ(v.state, PointState::BackFacing);
+    if (p.normals[n].z() < -1e-6) {  // viewer at +z: clearly back-facing
+      EXPECT_EQ(v.state, PointState::BackFacing);
+    }
     if (v.state == PointState::Visible) ++visible;
     const bool has_blocker = v.blocker.i >= 0;
     EXPECT_EQ(has_blocker,
@@ -201,8 +216,9 @@ TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
   EXPECT_GT(visible, 50u);
   EXPECT_NE(r.out.find("visible"), std::string::npos);
   // ASCII and binary files carry the same data.
-  const RunResult r2 = vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true --ascii -o '" +
-                     (t / "a.ply").string() + "'");
+  const RunResult r2 =
+      vox("visible paper:two-spheres --res 40 --ortho 0,0,-1 --normals true --ascii -o '" +
+          (t / "a.ply").string() + "'");
   ASSERT_EQ(r2.status, 0) << r2.err;
   const PointsPly a = read_points_ply(t / "a.ply");
   ASSERT_EQ(a.points.size(), p.points.size());

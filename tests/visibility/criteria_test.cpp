@@ -349,8 +349,9 @@ TEST(Invariants, StrictSubsetHalfspaceSubsetTangentOnRandomScenes) {
           const bool back = f.normals[n].dot(cam.to_viewer(f.points.points[n].vec())) <= 0;
           for (const auto& r : res) {
             EXPECT_EQ(r[n].state == PointState::BackFacing, back);
-            if (r[n].state == PointState::Visible || r[n].state == PointState::BackFacing)
+            if (r[n].state == PointState::Visible || r[n].state == PointState::BackFacing) {
               EXPECT_EQ(r[n].blocker, (Coord{-1, -1, -1}));
+            }
           }
         }
       }
@@ -447,8 +448,9 @@ TEST(Invariants, ConvexBallOrthographicIsFrontHemisphere) {
       }
       const Coord p = f.points.points[n];
       const double rho = std::hypot(p.i - c.x(), p.j - c.y());
-      if (rho < r - 2 && top[{p.i, p.j}] == p.k)
+      if (rho < r - 2 && top[{p.i, p.j}] == p.k) {
         EXPECT_EQ(res[n].state, PointState::Visible) << rays << " " << x.transpose();
+      }
     }
   }
 }
