@@ -67,7 +67,8 @@ if(VOX_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB VOX_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   if(VOX_BENCH_SOURCES)
-    add_executable(vox_bench ${VOX_BENCH_SOURCES})
+    # Not part of `all` (keeps `./vox test` fast): cmake --build build --target vox_bench
+    add_executable(vox_bench EXCLUDE_FROM_ALL ${VOX_BENCH_SOURCES})
     target_link_libraries(vox_bench PRIVATE vox::vox benchmark::benchmark_main)
     # The benchmark compares against CGAL directly (per-voxel Side_of_triangle_mesh).
     target_include_directories(vox_bench PRIVATE ${PROJECT_SOURCE_DIR}/libvox/src)
