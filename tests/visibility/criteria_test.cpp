@@ -35,7 +35,7 @@ struct Fixture {
   SurfacePoints points;
   std::vector<Vec3> normals;
   std::unique_ptr<VisibilityIndex> index;
-  std::int32_t find(Coord c) const { return index->point_of_voxel[scene.spec().linear(c)]; }
+  std::int32_t find(Coord c) const { return index->find(scene.spec().linear(c)); }
 };
 
 Fixture prepare(ClassifiedScene scene, const std::vector<Vec3>* normals = nullptr) {

@@ -87,13 +87,19 @@ void check_camera(const ClassifiedScene& scene, const Camera& camera) {
 }  // namespace
 
 VisibilityIndex::VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points,
-                                 bool mixed_rays)
-    : point_of_voxel(scene.spec().size(), -1), occupancy(scene.spec(), 0) {
-  for (std::size_t n = 0; n < points.size(); ++n)
-    point_of_voxel[scene.spec().linear(points.points[n])] = static_cast<std::int32_t>(n);
-  const auto& ids = scene.scene.ids.data();
-  for (std::size_t v = 0; v < ids.size(); ++v) occupancy[v] = ids[v] != 0;
-  if (mixed_rays) near26 = dilate26(occupancy);
+                                 bool mixed_rays) {
+  linear.resize(points.size());
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    linear[n] = scene.spec().linear(points.points[n]);
+    if (n > 0 && linear[n] <= linear[n - 1])
+      throw InvalidInput("visibility: surface points must be in increasing linear order");
+  }
+  if (mixed_rays) {
+    Grid3<std::uint8_t> occupancy(scene.spec(), 0);
+    const auto& ids = scene.scene.ids.data();
+    for (std::size_t v = 0; v < ids.size(); ++v) occupancy[v] = ids[v] != 0;
+    near26 = dilate26(occupancy);
+  }
 }
 
 PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
@@ -145,7 +151,7 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
         // plane spanned by r̃_p and N_q; its normal in that plane is N⊥. q occludes p unless p's
         // projection ray passes strictly on the outer side of q's local surface, i.e. unless
         // q − p lies strictly on the side opposite to N⊥.
-        const std::int32_t m = index.point_of_voxel[spec.linear(q)];
+        const std::int32_t m = index.find(spec.linear(q));
         VOX_ASSERT(m >= 0);
         const Vec3& nq = normals[static_cast<std::size_t>(m)];
         const Vec3 nperp = nq - nq.dot(r) * r;

@@ -2,6 +2,7 @@
 #pragma once
 /// \file Visibility criteria (DESIGN.md, Visibility criteria; the paper's Sect. 3).
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,16 +56,22 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options);
 
-/// Lookup structures of the plain walk, built once per scene: the surface-point index of
-/// every voxel (−1: not a surface point), the object occupancy, and its 26-dilation (the
-/// `near` mask of mixed rays, RayOptions::near_is_dilated). Memory: 6 bytes per voxel.
+/// Lookup structures of the plain walk, built once per scene: the sorted linear indices of
+/// the surface points (they are in linear order, so `find` is a binary search, needed only
+/// when a ray meets a surface point) and, for mixed rays, the 26-dilated object occupancy
+/// (RayOptions::near_is_dilated). Memory: 8 bytes per surface point (+1 byte per voxel for
+/// mixed rays); no dense per-voxel array is allocated otherwise.
 struct VisibilityIndex {
-  std::vector<std::int32_t> point_of_voxel;
-  Grid3<std::uint8_t> occupancy;
-  Grid3<std::uint8_t> near26;
+  std::vector<std::size_t> linear;  ///< spec.linear(points[n]), increasing
+  Grid3<std::uint8_t> near26;       ///< empty unless built with mixed_rays
   /// `mixed_rays`: also build near26 (needed only for RayModel::Mixed).
   VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points,
                   bool mixed_rays = true);
+  /// Index of the surface point at linear index v, or −1.
+  std::int32_t find(std::size_t v) const {
+    auto it = std::lower_bound(linear.begin(), linear.end(), v);
+    return it != linear.end() && *it == v ? static_cast<std::int32_t>(it - linear.begin()) : -1;
+  }
 };
 
 /// One point, for tests and tools (same semantics as compute_visibility; the camera is not
