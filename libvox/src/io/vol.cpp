@@ -35,6 +35,8 @@
 
 #include "vox/io/volume.hpp"
 
+#include "vox/core/file.hpp"
+
 namespace vox {
 namespace fs = std::filesystem;
 
@@ -83,42 +85,6 @@ void append_double(std::string& out, double x) {
   out.append(buf, res.ptr);
 }
 
-void write_file_atomically(const fs::path& path, std::string_view bytes) {
-  const Reporter fail{path};
-  std::string tmp = path.string() + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail.io(std::string("cannot create a temporary file: ") + std::strerror(errno));
-  auto abandon = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail.io(what + ": " + std::strerror(err));
-  };
-  const mode_t mask = ::umask(0);  // mkstemp creates 0600; use what a plain create would
-  ::umask(mask);
-  if (::fchmod(fd, 0666 & ~mask) != 0) abandon("cannot set permissions");
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      abandon("write failed");
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) abandon("fsync failed");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail.io(std::string("close failed: ") + std::strerror(err));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    ::unlink(tmp.c_str());
-    fail.io("cannot rename the temporary file into place: " + ec.message());
-  }
-}
 
 /// Inflate one zlib stream into exactly `out.size()` bytes; the stream must end exactly there
 /// and be followed by nothing.
@@ -226,7 +192,7 @@ void write_vol(const fs::path& path, const Scene& scene, const VolWriteOptions& 
   } else {
     out.append(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   }
-  write_file_atomically(path, out);
+  write_file_atomic(path, out);
 }
 
 Scene read_vol(const fs::path& path) {

@@ -29,6 +29,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "vox/core/file.hpp"
 #include "vox/mesh/mesh.hpp"
 
 namespace vox {
@@ -773,43 +774,6 @@ void append_le(std::string& out, T v) {
   out.append(b, sizeof(T));
 }
 
-void write_file_atomically(const fs::path& path, std::string_view bytes) {
-  const Reporter fail{path};
-  std::string tmp = path.string() + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) fail.io(std::string("cannot create a temporary file: ") + std::strerror(errno));
-  auto abandon = [&](const std::string& what) {
-    const int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail.io(what + ": " + std::strerror(err));
-  };
-  // mkstemp creates mode 0600; give the file the permissions a plain create would have.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  if (::fchmod(fd, 0666 & ~mask) != 0) abandon("cannot set permissions");
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      abandon("write failed");
-    }
-    done += static_cast<std::size_t>(w);
-  }
-  if (::fsync(fd) != 0) abandon("fsync failed");
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    fail.io(std::string("close failed: ") + std::strerror(err));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    ::unlink(tmp.c_str());
-    fail.io("cannot rename the temporary file into place: " + ec.message());
-  }
-}
 
 void check_writable(const TriangleMesh& m, const Reporter& fail) {
   if (m.V.cols() != 3 || (m.F.rows() > 0 && m.F.cols() != 3))
@@ -919,11 +883,11 @@ void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
   }
   check_writable(mesh, fail);
   if (ext == ".off")
-    write_file_atomically(path, off_text(mesh));
+    write_file_atomic(path, off_text(mesh));
   else if (ext == ".obj")
-    write_file_atomically(path, obj_text(mesh));
+    write_file_atomic(path, obj_text(mesh));
   else
-    write_file_atomically(path, ply_bytes(mesh));
+    write_file_atomic(path, ply_bytes(mesh));
 }
 
 }  // namespace vox

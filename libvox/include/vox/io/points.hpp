@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "vox/core/file.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/visibility/visibility.hpp"
 
@@ -38,8 +39,5 @@ void write_points_ply(const std::filesystem::path& path, const PointsPly& data, 
 
 /// Read a file written by write_points_ply (ASCII or binary). \throws IoError.
 PointsPly read_points_ply(const std::filesystem::path& path);
-
-/// Write `text` to `path` atomically: `path.tmp.<pid>` in the same folder, then rename.
-void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace vox
