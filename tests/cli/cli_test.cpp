@@ -14,6 +14,7 @@
 
 #include "vox/io/points.hpp"
 #include "vox/io/volume.hpp"
+#include "vox/render/image.hpp"
 
 namespace vox {
 namespace {
@@ -237,6 +238,45 @@ TEST(CliCheck, ReportsEveryCheckAsJson) {
                            "separating(6)", "mr(26,6)", "mr(6,26)", "well_composed", "tunnels26"})
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   EXPECT_EQ(r.out.front(), '{');
+}
+
+TEST(CliCompare, JsonMetricsAreConsistentWithThePointFile) {
+  TempDir t;
+  const std::string view = " --res 32 --ortho 0,0,-1 --normals true --criterion tangent";
+  const RunResult r = vox("compare paper:two-spheres" + view + " --reference cubes --json '" +
+                          (t / "m.json").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(t / "m.json");
+  std::stringstream js;
+  js << in.rdbuf();
+  for (const char* key : {"\"tp\"", "\"fp\"", "\"intrusions\"", "\"coverage\"", "\"gaps\""})
+    EXPECT_NE(js.str().find(key), std::string::npos) << key;
+  // The visible count in the metrics equals the count of state 3 in `vox visible`'s file.
+  const RunResult v =
+      vox("visible paper:two-spheres" + view + " -o '" + (t / "p.ply").string() + "'");
+  ASSERT_EQ(v.status, 0) << v.err;
+  const PointsPly p = read_points_ply(t / "p.ply");
+  std::size_t visible = 0;
+  for (const auto& x : p.visibility) visible += x.state == PointState::Visible;
+  EXPECT_NE(js.str().find("\"visible\":" + std::to_string(visible)), std::string::npos) << js.str();
+}
+
+TEST(CliRender, PanelPngDecodesAndHasBothImages) {
+  TempDir t;
+  const fs::path a = t / "points.png", b = t / "panel.png";
+  ASSERT_EQ(vox("render paper:two-spheres --res 32 --ortho 0,0,-1 -o '" + a.string() + "'").status,
+            0);
+  const RunResult r =
+      vox("render paper:two-spheres --res 32 --ortho 0,0,-1 --image panel "
+          "--reference cubes -o '" +
+          b.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const RgbImage pa = read_png(a), pb = read_png(b);
+  EXPECT_GT(pb.width, 2 * pa.width);  // two panels side by side
+  std::size_t coloured = 0;
+  for (int y = 0; y < pa.height; ++y)
+    for (int x = 0; x < pa.width; ++x) coloured += pa.at(x, y) != Rgb{255, 255, 255};
+  EXPECT_GT(coloured, 200u);  // the spheres cover a good part of the 34 x 34 view
 }
 
 }  // namespace
