@@ -506,6 +506,19 @@ std::string machine() {
          ", \"nproc\": " + std::to_string(std::thread::hardware_concurrency()) + "}";
 }
 
+/// Identity of the running program (size and modification time of /proc/self/exe): changes
+/// whenever the binary is rebuilt, so results computed by an older build are never resumed.
+std::string build_stamp() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "unknown";
+  const auto size = fs::file_size(exe, ec);
+  if (ec) return "unknown";
+  const auto mtime = fs::last_write_time(exe, ec);
+  if (ec) return "unknown";
+  return std::to_string(size) + "-" + std::to_string(mtime.time_since_epoch().count());
+}
+
 /// meta.json: one key per line (meta_field reads it back). `shard` empty for a full run.
 std::string meta_json(const Config& cfg, std::size_t cells, const std::string& shard) {
   std::string s = "{\n";
@@ -519,6 +532,7 @@ std::string meta_json(const Config& cfg, std::size_t cells, const std::string& s
   kv("cells", std::to_string(cells));
   if (!shard.empty()) kv("shard", json_str(shard));
   kv("git_revision", json_str(git_revision()));
+  kv("build", json_str(build_stamp()));
   kv("versions", VOX_HARNESS_VERSIONS_JSON);
   kv("machine", machine());
   kv("config", json_str(cfg.text));
@@ -940,7 +954,13 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
   // Resume: rows already in cells.csv, by cell key.
   std::map<std::string, std::vector<std::string>> done;
   const fs::path csv = opt.out / "cells.csv";
-  if (!opt.force && fs::is_regular_file(csv)) {
+  const fs::path meta_path = opt.out / "meta.json";
+  const bool same_build =
+      fs::is_regular_file(meta_path) && meta_field(slurp(meta_path), "build") == build_stamp();
+  if (!opt.force && fs::is_regular_file(csv) && !same_build)
+    rep.notes.push_back(csv.string() +
+                        " was written by another build of vox: recomputing every cell");
+  if (!opt.force && fs::is_regular_file(csv) && same_build) {
     const Table old = read_csv(csv);
     if (old.header == header) {
       const int k = old.column("cell_key");
