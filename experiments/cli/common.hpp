@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "text_util.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/voxelize/voxelize.hpp"
@@ -44,19 +45,6 @@ std::vector<SceneInput> builtin_scene(const std::string& name, int* default_reso
 LoadedScene load_scene(const SceneArgs& args);
 
 ComponentPolicy parse_components(const std::string& s);
-
-class Stopwatch {
- public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
-};
-
-/// JSON string literal.
-std::string json_str(const std::string& s);
 
 // Subcommands: each registers itself on the app and returns the function that runs it.
 using Runner = std::function<int()>;

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "build_info.hpp"
+#include "text_util.hpp"
 #include "vox/camera/camera.hpp"
 #include "vox/exact/exact.hpp"
 #include "vox/io/points.hpp"
@@ -35,20 +36,12 @@
 namespace vox::harness {
 
 namespace fs = std::filesystem;
+using cli::json_str;
+using cli::Stopwatch;
 
 // --- small helpers --------------------------------------------------------------------------
 
 namespace {
-
-class Stopwatch {
- public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
-};
 
 std::string num(double v) {
   if (std::isnan(v)) return "nan";
@@ -64,39 +57,6 @@ std::string secs(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4f", v);
   return b;
-}
-
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (ch) {
-      case '"':
-        o += "\\\"";
-        break;
-      case '\\':
-        o += "\\\\";
-        break;
-      case '\n':
-        o += "\\n";
-        break;
-      case '\t':
-        o += "\\t";
-        break;
-      case '\r':
-        o += "\\r";
-        break;
-      default:
-        if (c < 0x20) {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\u%04x", c);
-          o += b;
-        } else {
-          o += ch;
-        }
-    }
-  }
-  return o + "\"";
 }
 
 /// The string value of a top-level key of a meta.json written by write_meta (one key per
