@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 
+#include "detail/reporter.hpp"
 #include "vox/core/error.hpp"
 
 namespace vox {
@@ -17,12 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Reporter {
-  const fs::path& path;
-  [[noreturn]] void io(const std::string& what) const {
-    throw IoError(path.string() + ": " + what);
-  }
-};
+using detail::Reporter;
 
 }  // namespace
 

@@ -35,6 +35,7 @@
 
 #include "vox/io/volume.hpp"
 
+#include "detail/reporter.hpp"
 #include "vox/core/file.hpp"
 
 namespace vox {
@@ -45,15 +46,7 @@ namespace {
 constexpr std::uint64_t kMaxVoxels = std::uint64_t{1} << 34;
 constexpr std::size_t kMaxHeaderLines = 64;  // DGtal's MAX_HEADERNUMLINES
 
-struct Reporter {
-  const fs::path& path;
-  [[noreturn]] void io(const std::string& what) const {
-    throw IoError(path.string() + ": " + what);
-  }
-  [[noreturn]] void input(const std::string& what) const {
-    throw InvalidInput(path.string() + ": " + what);
-  }
-};
+using detail::Reporter;
 
 std::string printable(std::string_view t) {
   std::string s(t.substr(0, 40));
@@ -84,7 +77,6 @@ void append_double(std::string& out, double x) {
   const auto res = std::to_chars(buf, buf + sizeof buf, x);  // shortest exact representation
   out.append(buf, res.ptr);
 }
-
 
 /// Inflate one zlib stream into exactly `out.size()` bytes; the stream must end exactly there
 /// and be followed by nothing.

@@ -29,6 +29,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "detail/reporter.hpp"
 #include "vox/core/file.hpp"
 #include "vox/mesh/mesh.hpp"
 
@@ -40,15 +41,7 @@ namespace {
 // ---------------------------------------------------------------------------------------------
 // Errors and small parsing helpers
 
-struct Reporter {
-  const fs::path& path;
-  [[noreturn]] void io(const std::string& what) const {
-    throw IoError(path.string() + ": " + what);
-  }
-  [[noreturn]] void input(const std::string& what) const {
-    throw InvalidInput(path.string() + ": " + what);
-  }
-};
+using detail::Reporter;
 
 std::string show_token(std::string_view t) {
   constexpr std::size_t kMax = 40;
@@ -773,7 +766,6 @@ void append_le(std::string& out, T v) {
   if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
   out.append(b, sizeof(T));
 }
-
 
 void check_writable(const TriangleMesh& m, const Reporter& fail) {
   if (m.V.cols() != 3 || (m.F.rows() > 0 && m.F.cols() != 3))

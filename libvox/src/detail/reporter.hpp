@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file Errors that name the file: every reader and writer reports "<path>: <defect>".
+
+#include <filesystem>
+#include <string>
+
+#include "vox/core/error.hpp"
+
+namespace vox::detail {
+
+struct Reporter {
+  const std::filesystem::path& path;
+  [[noreturn]] void io(const std::string& what) const {
+    throw IoError(path.string() + ": " + what);
+  }
+  [[noreturn]] void input(const std::string& what) const {
+    throw InvalidInput(path.string() + ": " + what);
+  }
+};
+
+}  // namespace vox::detail
