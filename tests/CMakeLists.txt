@@ -28,3 +28,10 @@ foreach(dir ${VOX_TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# Script tests (Python, standard library only).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tools.bench_compare
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_compare_test.py)
+endif()
