@@ -15,13 +15,13 @@ namespace fs = std::filesystem;
 void SceneArgs::add_to(CLI::App& app, bool many) {
   if (many)
     app.add_option("scene", sources,
-                   "Mesh files (OFF/OBJ/PLY/STL), a .vol volume, or a built-in scene "
-                   "(paper:two-spheres, paper:two-cuboids)")
+                   "Mesh files (OFF/OBJ/PLY/STL), one volume (.vol, .binvox, .nrrd, .vti, "
+                   ".raw), or a built-in scene (paper:two-spheres, paper:two-cuboids)")
         ->required();
   else
     app.add_option("scene", sources,
-                   "A mesh file, a .vol volume, or a built-in scene (paper:two-spheres, "
-                   "paper:two-cuboids)")
+                   "A mesh file (OFF/OBJ/PLY/STL), a volume (.vol, .binvox, .nrrd, .vti, "
+                   ".raw), or a built-in scene (paper:two-spheres, paper:two-cuboids)")
         ->required()
         ->expected(1);
   app.add_option("--res", resolution, "Voxels along the longest axis (meshes: default 64)")
@@ -75,15 +75,26 @@ std::string lower_ext(const fs::path& p) {
   return e;
 }
 
+bool is_mesh_ext(const std::string& e) {
+  return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl";
+}
+
 }  // namespace
+
+bool is_volume_source(const std::string& src) {
+  if (is_builtin_scene(src) || is_mesh_ext(lower_ext(src))) return false;
+  return detect_volume_format(src).has_value();
+}
 
 LoadedScene load_scene(const SceneArgs& args) {
   LoadedScene out;
   const Border border = args.border == 26 ? Border::TwentySix : Border::Six;
-  if (args.sources.size() == 1 && lower_ext(args.sources[0]) == ".vol") {
+  if (args.sources.size() == 1 && is_volume_source(args.sources[0])) {
     if (args.resolution || args.voxel_size > 0)
       out.notes.push_back("--res/--voxel-size ignored for a volume file");
-    Scene s = read_vol(args.sources[0]);
+    Volume vol = read_volume(args.sources[0]);
+    for (const auto& n : vol.notes) out.notes.push_back(args.sources[0] + ": " + n);
+    Scene s = std::move(vol.scene);
     if (s.objects.empty()) throw InvalidInput(args.sources[0] + ": the volume has no object voxel");
     out.description = args.sources[0];
     out.geometry.solid_of.assign(65536, -1);
@@ -98,7 +109,7 @@ LoadedScene load_scene(const SceneArgs& args) {
       inputs.insert(inputs.end(), b.begin(), b.end());
       continue;
     }
-    if (lower_ext(src) == ".vol")
+    if (is_volume_source(src))
       throw InvalidInput(src + ": a volume file cannot be combined with other scene sources");
     TriangleMesh mesh = read_mesh(src);
     const MeshReport rep = validate(mesh);

@@ -18,7 +18,7 @@ namespace vox::cli {
 
 /// Options every scene-taking command shares.
 struct SceneArgs {
-  std::vector<std::string> sources;  ///< mesh files, one .vol, or a built-in scene name
+  std::vector<std::string> sources;  ///< mesh files, one volume file, or a built-in scene name
   int resolution = 0;                ///< 0: the source's default (64 for meshes)
   double voxel_size = 0.0;
   std::string components = "keep-all";
@@ -41,6 +41,10 @@ struct LoadedScene {
 bool is_builtin_scene(const std::string& name);
 std::vector<SceneInput> builtin_scene(const std::string& name, int* default_resolution);
 
+/// True if `src` is a volume file: a known volume extension, or (for other extensions that are
+/// not meshes) an existing file whose first bytes are a volume magic.
+bool is_volume_source(const std::string& src);
+
 /// Load and classify. \throws vox::Error with a one-line message naming the file.
 LoadedScene load_scene(const SceneArgs& args);
 
@@ -53,5 +57,7 @@ Runner add_check(CLI::App& app);
 Runner add_visible(CLI::App& app);
 Runner add_run(CLI::App& app);
 Runner add_merge(CLI::App& app);
+Runner add_convert(CLI::App& app);  // cmd_convert.cpp
+Runner add_export(CLI::App& app);   // cmd_convert.cpp
 
 }  // namespace vox::cli

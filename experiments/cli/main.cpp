@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_render(app));
   reg(vox::cli::add_run(app));
   reg(vox::cli::add_merge(app));
+  reg(vox::cli::add_convert(app));
+  reg(vox::cli::add_export(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

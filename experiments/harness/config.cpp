@@ -13,6 +13,7 @@
 
 #include "build_info.hpp"
 #include "vox/camera/camera.hpp"
+#include "vox/io/volume.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/ray/discrete_ray.hpp"
@@ -376,7 +377,7 @@ bool parse_scene(const Ctx& c, const YAML::Node& n, const std::string& key, Scen
     const fs::path p = resolve_path(c, v);
     if (c.check_files && !fs::is_regular_file(p)) fail(c, n, key, "file not found: " + p.string());
     s.name = p.stem().string();
-    if (p.extension() == ".vol") {
+    if (volume_format_from_extension(p)) {  // .vol .binvox .nrrd .vti .raw
       s.volume = p;
     } else {
       SolidSpec solid;

@@ -351,7 +351,7 @@ std::unique_ptr<SceneState> build_scene(const Config& cfg, const Cell& cell) {
   Stopwatch sv;
   Scene scene;
   if (!spec.volume.empty()) {
-    scene = read_vol(spec.volume);
+    scene = read_volume(spec.volume).scene;
     if (scene.objects.empty())
       throw InvalidInput(spec.volume.string() + ": the volume has no object voxel");
     st->geometry.solid_of.assign(65536, -1);

@@ -9,7 +9,6 @@ namespace vox {
 
 namespace fs = std::filesystem;
 
-
 namespace {
 
 // Property list of the stable schema, in file order.
@@ -18,9 +17,9 @@ struct Prop {
   const char* name;
 };
 constexpr Prop kProps[] = {
-    {"double", "x"}, {"double", "y"}, {"double", "z"},  {"int", "i"},     {"int", "j"},
-    {"int", "k"},    {"float", "nx"}, {"float", "ny"},  {"float", "nz"},  {"int", "object"},
-    {"uchar", "state"}, {"int", "bi"}, {"int", "bj"}, {"int", "bk"}, {"int", "steps"},
+    {"double", "x"},    {"double", "y"}, {"double", "z"}, {"int", "i"},    {"int", "j"},
+    {"int", "k"},       {"float", "nx"}, {"float", "ny"}, {"float", "nz"}, {"int", "object"},
+    {"uchar", "state"}, {"int", "bi"},   {"int", "bj"},   {"int", "bk"},   {"int", "steps"},
 };
 
 template <class T>
@@ -79,11 +78,11 @@ void write_points_ply(const fs::path& path, const PointsPly& d, bool binary) {
       put<std::int32_t>(s, v.steps);
     } else {
       const int len = std::snprintf(
-          line, sizeof line, "%.17g %.17g %.17g %d %d %d %.9g %.9g %.9g %d %d %d %d %d %d\n",
-          w.x(), w.y(), w.z(), c.i, c.j, c.k, static_cast<double>(static_cast<float>(nn.x())),
+          line, sizeof line, "%.17g %.17g %.17g %d %d %d %.9g %.9g %.9g %d %d %d %d %d %d\n", w.x(),
+          w.y(), w.z(), c.i, c.j, c.k, static_cast<double>(static_cast<float>(nn.x())),
           static_cast<double>(static_cast<float>(nn.y())),
-          static_cast<double>(static_cast<float>(nn.z())), int(d.points.objects[m]),
-          int(v.state), v.blocker.i, v.blocker.j, v.blocker.k, int(v.steps));
+          static_cast<double>(static_cast<float>(nn.z())), int(d.points.objects[m]), int(v.state),
+          v.blocker.i, v.blocker.j, v.blocker.k, int(v.steps));
       s.append(line, static_cast<std::size_t>(len));
     }
   }
@@ -109,8 +108,10 @@ PointsPly read_points_ply(const fs::path& path) {
     if (w == "format") {
       std::string f;
       ls >> f;
-      if (f == "binary_little_endian") binary = true;
-      else if (f != "ascii") throw fail("unsupported PLY format '" + f + "'");
+      if (f == "binary_little_endian")
+        binary = true;
+      else if (f != "ascii")
+        throw fail("unsupported PLY format '" + f + "'");
     } else if (w == "element") {
       std::string e;
       ls >> e >> n;
@@ -129,8 +130,8 @@ PointsPly read_points_ply(const fs::path& path) {
         ls >> dims >> o >> origin >> hh >> out.spec.h;
         if (std::sscanf(dims.c_str(), "%d,%d,%d", &out.spec.dims[0], &out.spec.dims[1],
                         &out.spec.dims[2]) != 3 ||
-            std::sscanf(origin.c_str(), "%lf,%lf,%lf", &out.spec.origin.x(),
-                        &out.spec.origin.y(), &out.spec.origin.z()) != 3)
+            std::sscanf(origin.c_str(), "%lf,%lf,%lf", &out.spec.origin.x(), &out.spec.origin.y(),
+                        &out.spec.origin.z()) != 3)
           throw fail("bad 'comment vox grid' line");
       } else if (tag == "vox") {
         std::string rest;
@@ -163,8 +164,7 @@ PointsPly read_points_ply(const fs::path& path) {
       bi = get<std::int32_t>(p), bj = get<std::int32_t>(p), bk = get<std::int32_t>(p);
       steps = get<std::int32_t>(p);
     } else {
-      body >> x >> y >> z >> i >> j >> k >> nx >> ny >> nz >> obj >> st >> bi >> bj >> bk >>
-          steps;
+      body >> x >> y >> z >> i >> j >> k >> nx >> ny >> nz >> obj >> st >> bi >> bj >> bk >> steps;
       if (!body) throw fail("truncated or malformed vertex " + std::to_string(m));
     }
     if (st < 0 || st > 3) throw fail("bad state " + std::to_string(st));

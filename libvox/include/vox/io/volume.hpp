@@ -1,15 +1,73 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-/// \file Volume files. DGtal `.vol` (Version 2 raw, Version 3 zlib-compressed): one byte per
-/// voxel, x fastest; libvox stores object ids (0 empty, 1..255) and records the meaning in a
-/// `Vox-Labels: object-id` header line (DGtal's reader ignores extra header fields), plus
-/// the grid origin and voxel size so that world coordinates survive a round trip.
+/// \file Volume files: DGtal `.vol`, `.binvox`, NRRD (`.nrrd`), VTK ImageData XML (`.vti`) and
+/// raw + JSON sidecar (`.raw` + `.raw.json`), read and written; layouts and label encodings
+/// in docs/formats.md.
+///
+/// Every volume holds one value per voxel. Two label encodings exist:
+///  - object-id (default): 0 empty, 1..K object ids (the Scene);
+///  - class: 0 empty, 1 surface, 2 inside (a ClassifiedScene's labels; objects are not told
+///    apart, reading such a file gives one object, id 1, plus the stored classes).
+/// `.vti` holds both at once (CellData arrays `object` and `label`); `.binvox` holds
+/// occupancy (version 1) or ids ≤ 255 (version 2) on a cubic grid.
+///
+/// Readers are strict: a truncated, corrupt or inconsistent file throws IoError whose message
+/// is one line "<file>: <defect>"; no reader reads past the bytes it was given, and every
+/// reader checks the declared size against the bytes present (or the most a compressed
+/// payload can decode to) before it allocates. Grids above 2^31 voxels are refused.
 
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "vox/core/scene.hpp"
 
 namespace vox {
+
+enum class VolumeFormat { Vol, Binvox, Nrrd, Vti, Raw };
+enum class VolumeLabels { ObjectId, Class };
+
+std::string to_string(VolumeFormat f);  ///< "vol", "binvox", "nrrd", "vti", "raw"
+
+/// Format from the file extension (.vol .binvox .nrrd .nhdr is not supported .vti .raw).
+std::optional<VolumeFormat> volume_format_from_extension(const std::filesystem::path& path);
+/// Format from the first bytes ("Center-"/"X:" .vol header, "#binvox", "NRRD000", "<?xml" or
+/// "<VTKFile"); raw data has no magic (nullopt).
+std::optional<VolumeFormat> volume_format_from_magic(std::string_view head);
+/// Extension first, then magic of an existing file. nullopt: not a volume.
+std::optional<VolumeFormat> detect_volume_format(const std::filesystem::path& path);
+
+struct VolumeWriteOptions {
+  bool compress = false;                         ///< .vol Version 3, NRRD gzip; ignored elsewhere
+  VolumeLabels labels = VolumeLabels::ObjectId;  ///< what the voxel values mean
+  const Grid3<Label>* classes = nullptr;         ///< required for Class; .vti adds it as `label`
+};
+
+/// A volume as read: the scene (object ids), the stored classes when the file had them, and
+/// notes on what the reader assumed.
+struct Volume {
+  Scene scene;
+  std::optional<Grid3<Label>> classes;
+  VolumeFormat format = VolumeFormat::Vol;
+  std::vector<std::string> notes;
+};
+
+/// Read any supported volume (format by extension, then by magic). \throws IoError.
+Volume read_volume(const std::filesystem::path& path);
+/// Parse bytes already in memory as `format` (`sidecar`: the JSON header of a raw volume);
+/// `name` is used in error messages. The fuzz targets enter here.
+Volume parse_volume(std::string_view bytes, VolumeFormat format, const std::filesystem::path& name,
+                    std::string_view sidecar = {});
+
+/// Write `scene` in the format of the extension (or `format`) atomically. Returns notes on what
+/// the format could not hold (e.g. binvox padding to a cube). \throws IoError, InvalidInput.
+std::vector<std::string> write_volume(const std::filesystem::path& path, const Scene& scene,
+                                      const VolumeWriteOptions& options = {},
+                                      std::optional<VolumeFormat> format = {});
+
+// --- DGtal .vol (kept for existing callers) ---------------------------------------------
 
 struct VolWriteOptions {
   bool compress = false;  ///< Version 3 (zlib) instead of Version 2 (raw)
