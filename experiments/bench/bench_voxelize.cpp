@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Voxelization throughput: exact column stabbing vs the per-voxel Side_of_triangle_mesh oracle
-// on an 81 920-face icosphere (subdivision 6) filling an n^3 grid. items_per_second = voxels/s.
-// Arguments: n (grid n × n × n), threads (TBB max_allowed_parallelism). The AABB tree build and
-// the index-space mapping are inside the timed region: they are part of voxelizing a mesh.
+// Voxelization throughput: the fast triangle rasterizer (bytes and bits) vs the exact AABB column
+// stabbing vs the per-voxel Side_of_triangle_mesh oracle on an 81 920-face icosphere
+// (subdivision 6) filling an n^3 grid, and a 100 000-face torus at 2048^3 into bits.
+// items_per_second = voxels/s. Arguments: n (grid n × n × n), threads (TBB
+// max_allowed_parallelism). Tree builds and the index-space mapping are inside the timed region:
+// they are part of voxelizing a mesh.
 //
-//   build-vox/experiments/vox_bench --benchmark_filter=Voxelize
+//   build-fvox/experiments/vox_bench --benchmark_filter=Voxelize
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
@@ -75,6 +77,44 @@ void BM_AabbTreeBuild(benchmark::State& state) {
                           static_cast<std::int64_t>(mesh_is.num_faces()));
 }
 
+void BM_VoxelizeFast(benchmark::State& state) {
+  run(state, vox::VoxelizeMethod::Fast);
+}
+
+/// Fast into a BitGrid (1 bit per voxel: 16 MiB at 512^3 instead of a 128 MiB byte mask).
+void run_bits(benchmark::State& state, const vox::TriangleMesh& mesh, const vox::GridSpec& spec) {
+  const int threads = static_cast<int>(state.range(1));
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(threads));
+  vox::BitGrid bits;
+  for (auto _ : state) {
+    bits = vox::BitGrid();  // free the previous grid first (2048^3: 1 GiB)
+    bits = vox::voxelize_mesh_bits(mesh, spec);
+    benchmark::DoNotOptimize(bits.words().data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(spec.size()));
+  state.counters["faces"] = static_cast<double>(mesh.num_faces());
+  state.counters["fill"] = static_cast<double>(bits.count()) / static_cast<double>(spec.size());
+}
+
+void BM_VoxelizeFastBits(benchmark::State& state) {
+  run_bits(state, sphere_mesh(), grid_for(static_cast<int>(state.range(0))));
+}
+
+/// 100 000 faces (400 × 125 segments), rotated so that no column is axis-special.
+const vox::TriangleMesh& torus_100k() {
+  static const vox::TriangleMesh mesh =
+      vox::torus_mesh(vox::Vec3(0.01, -0.02, 0.03), 1.0, 0.45, 400, 125, vox::random_rotation(5));
+  return mesh;
+}
+
+void BM_VoxelizeFastBitsTorus(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  run_bits(state, torus_100k(),
+           vox::fit_grid(vox::bounding_box(torus_100k()), {.resolution = n - 2, .padding = 1}));
+}
+
 void BM_VoxelizeStabbing(benchmark::State& state) {
   run(state, vox::VoxelizeMethod::Stabbing);
 }
@@ -86,6 +126,22 @@ void BM_VoxelizePerVoxel(benchmark::State& state) {
 
 BENCHMARK(BM_AllocateMask)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AabbTreeBuild)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoxelizeFast)
+    ->ArgNames({"", "threads"})
+    ->ArgsProduct({{128, 256, 512}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_VoxelizeFastBits)
+    ->ArgNames({"", "threads"})
+    ->ArgsProduct({{128, 256, 512}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_VoxelizeFastBitsTorus)
+    ->ArgNames({"", "threads"})
+    ->Args({2048, 2})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_VoxelizeStabbing)
     ->ArgNames({"", "threads"})
     ->ArgsProduct({{128, 256, 512}, {1, 2}})

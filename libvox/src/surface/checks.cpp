@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "surface/local_topology.hpp"
@@ -67,22 +68,42 @@ struct Box {
   }
 };
 
-Box make_box(const ClassifiedScene& cs, ObjectId object) {
+Box make_box(const ClassifiedScene& cs, ObjectId object, bool serial) {
   const IdGrid& ids = cs.scene.ids;
   const GridSpec& spec = ids.spec();
   if (cs.labels.spec().dims != spec.dims || cs.labels.size() != ids.size())
     throw InvalidInput("check_object: labels grid does not match the scene grid");
   if (object == 0) throw InvalidInput("check_object: object id 0 is the empty label");
+  // Bounding box and count, per slice in parallel, then reduced in slice order.
+  struct Extent {
+    Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+    std::size_t count = 0;
+  };
+  std::vector<Extent> slices(static_cast<std::size_t>(std::max(spec.dims[2], 0)));
+  const auto scan = [&](int k) {
+    Extent& e = slices[k];
+    for (int j = 0; j < spec.dims[1]; ++j) {
+      const ObjectId* row = ids.data().data() + spec.linear({0, j, k});
+      for (int i = 0; i < spec.dims[0]; ++i)
+        if (row[i] == object) {
+          ++e.count;
+          e.lo = {std::min(e.lo.i, i), std::min(e.lo.j, j), k};
+          e.hi = {std::max(e.hi.i, i), std::max(e.hi.j, j), k};
+        }
+    }
+  };
+  if (serial)
+    for (int k = 0; k < spec.dims[2]; ++k) scan(k);
+  else
+    tbb::parallel_for(0, spec.dims[2], scan);
   Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
   std::size_t count = 0;
-  for (int k = 0; k < spec.dims[2]; ++k)
-    for (int j = 0; j < spec.dims[1]; ++j)
-      for (int i = 0; i < spec.dims[0]; ++i)
-        if (ids.at({i, j, k}) == object) {
-          ++count;
-          lo = {std::min(lo.i, i), std::min(lo.j, j), std::min(lo.k, k)};
-          hi = {std::max(hi.i, i), std::max(hi.j, j), std::max(hi.k, k)};
-        }
+  for (const Extent& e : slices) {
+    if (!e.count) continue;
+    count += e.count;
+    lo = {std::min(lo.i, e.lo.i), std::min(lo.j, e.lo.j), std::min(lo.k, e.lo.k)};
+    hi = {std::max(hi.i, e.hi.i), std::max(hi.j, e.hi.j), std::max(hi.k, e.hi.k)};
+  }
   if (count == 0)
     throw InvalidInput("check_object: object " + std::to_string(object) + " has no voxels");
 
@@ -385,34 +406,86 @@ CheckResult mba_result(std::string name, const Box& box, const std::vector<Point
 
 }  // namespace
 
+/// Memo of the 3×3×3 predicates: the results are pure functions of a 26-bit neighbourhood, and
+/// a surface repeats few distinct neighbourhoods, so a direct-mapped table per thread turns most
+/// component floods into one lookup. Bits of the value: see s_results / o_results below.
+class NbMemo {
+ public:
+  NbMemo() : m_keys(kSize, 0), m_values(kSize, 0) {}
+  template <class F>
+  std::uint16_t get(NbMask key, F&& compute) {
+    const std::size_t slot = (key * 0x9E3779B1u) >> (32 - kBits);
+    const std::uint32_t tagged = key | 0x80000000u;  // never 0: empty slots hold 0
+    if (m_keys[slot] != tagged) {
+      m_keys[slot] = tagged;
+      m_values[slot] = compute(key);
+    }
+    return m_values[slot];
+  }
+
+ private:
+  static constexpr int kBits = 14;
+  static constexpr std::size_t kSize = std::size_t{1} << kBits;
+  std::vector<std::uint32_t> m_keys;
+  std::vector<std::uint16_t> m_values;
+};
+
+/// Functions of S ∩ N*26(p): bit 0 mr(26,6), bit 1 mr(6,26), bits 2-5 mba(26,6) class, bits 6-9
+/// mba(6,26) class.
+std::uint16_t s_results(NbMask S) {
+  const auto& t = detail::nb_tables();
+  const NbMask Sbar = ~S & t.n26;
+  std::uint16_t v = 0;
+  if (detail::is_mr_surface_point(S, Connectivity::TwentySix)) v |= 1;
+  if (detail::is_mr_surface_point(S, Connectivity::Six)) v |= 2;
+  v |= static_cast<std::uint16_t>(
+      static_cast<int>(detail::mba_class(detail::t26(S), detail::t6(Sbar))) << 2);
+  v |= static_cast<std::uint16_t>(
+      static_cast<int>(detail::mba_class(detail::t6(S), detail::t26(Sbar))) << 6);
+  return v;
+}
+
+/// Functions of O ∩ N*26(p): bit 0 simple(26,6), bit 1 simple(6,26).
+std::uint16_t o_results(NbMask O) {
+  std::uint16_t v = 0;
+  if (detail::is_simple(O, Connectivity::TwentySix)) v |= 1;
+  if (detail::is_simple(O, Connectivity::Six)) v |= 2;
+  return v;
+}
+
 std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
                                       const CheckOptions& options) {
   const std::size_t max_examples = static_cast<std::size_t>(std::max(0, options.max_examples));
-  const Box box = make_box(scene, object);
+  const Box box = make_box(scene, object, options.reference);
   const auto& t = detail::nb_tables();
 
   std::vector<PointEval> eval(box.surface.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, eval.size(), 256),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t s = r.begin(); s != r.end(); ++s) {
-                        const std::size_t id = box.surface[s];
-                        const NbMask O = box.gather(id, kInO), S = box.gather(id, kInS),
-                                     I = box.gather(id, kInI);
-                        const NbMask Sbar = ~S & t.n26;
-                        PointEval& e = eval[s];
-                        if (I & t.n26) e.ok |= PointEval::S26;
-                        if (I & t.n6) e.ok |= PointEval::S6;
-                        if (detail::is_mr_surface_point(S, Connectivity::TwentySix))
-                          e.ok |= PointEval::Mr26;
-                        if (detail::is_mr_surface_point(S, Connectivity::Six))
-                          e.ok |= PointEval::Mr6;
-                        if (detail::is_simple(O, Connectivity::TwentySix))
-                          e.ok |= PointEval::Simple26;
-                        if (detail::is_simple(O, Connectivity::Six)) e.ok |= PointEval::Simple6;
-                        e.mba26 = detail::mba_class(detail::t26(S), detail::t6(Sbar));
-                        e.mba6 = detail::mba_class(detail::t6(S), detail::t26(Sbar));
-                      }
-                    });
+  tbb::enumerable_thread_specific<NbMemo> s_memo, o_memo;
+  const bool reference = options.reference;
+  const auto evaluate = [&](const tbb::blocked_range<std::size_t>& r) {
+    NbMemo& sm = s_memo.local();
+    NbMemo& om = o_memo.local();
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      const std::size_t id = box.surface[s];
+      const NbMask O = box.gather(id, kInO), S = box.gather(id, kInS), I = box.gather(id, kInI);
+      PointEval& e = eval[s];
+      if (I & t.n26) e.ok |= PointEval::S26;
+      if (I & t.n6) e.ok |= PointEval::S6;
+      const std::uint16_t sv = reference ? s_results(S) : sm.get(S, s_results);
+      const std::uint16_t ov = reference ? o_results(O) : om.get(O, o_results);
+      if (sv & 1) e.ok |= PointEval::Mr26;
+      if (sv & 2) e.ok |= PointEval::Mr6;
+      if (ov & 1) e.ok |= PointEval::Simple26;
+      if (ov & 2) e.ok |= PointEval::Simple6;
+      e.mba26 = static_cast<detail::MbaClass>((sv >> 2) & 15);
+      e.mba6 = static_cast<detail::MbaClass>((sv >> 6) & 15);
+    }
+  };
+  // The reference evaluates every point directly, in one thread.
+  if (reference)
+    evaluate(tbb::blocked_range<std::size_t>(0, eval.size()));
+  else
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, eval.size(), 256), evaluate);
   auto flag = [&](std::uint8_t bit) {
     std::vector<std::uint8_t> ok(eval.size());
     for (std::size_t s = 0; s < eval.size(); ++s) ok[s] = (eval[s].ok & bit) != 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
@@ -137,6 +138,23 @@ class TrueNormals {
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
+
+// ---------------------------------------------------------------------------------------------
+// Packed scenes (large grids; libvox/src/normals/packed_normals.cpp)
+
+/// The surface points of a packed scene (labels from classify_packed), in linear order with
+/// their objects: equal to surface_points of the dense classification. Parallel over slices.
+/// Memory: 14 bytes per point (Coord + ObjectId). \throws InvalidInput if the label grid does
+/// not match the scene grid or a surface voxel belongs to no object.
+SurfacePoints surface_points(const PackedScene& scene, const LabelGrid2& labels);
+
+/// estimate_normals for a packed scene, `tw`/`zh` only: bit-for-bit the vectors
+/// estimate_normals returns on the dense form of the scene (the same fixed-point window sum
+/// over points empty for p's object, the same fallback), read from the object's bit box.
+/// Parallel (TBB), deterministic. \throws InvalidInput for another estimator, a radius outside
+/// 1..16, or points whose object is not in the scene.
+std::vector<Vec3> estimate_normals_packed(const PackedScene& scene, const SurfacePoints& points,
+                                          const NormalSpec& spec, NormalStats* stats = nullptr);
 
 /// Angular error statistics in degrees.
 struct AngularError {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
 
 namespace vox {
@@ -19,20 +20,37 @@ namespace vox {
 /// Parallel (TBB), linear in the voxels.
 ClassifiedScene classify(Scene scene, Border border = Border::Six);
 
+/// The plain serial classification (the implementation classify replaced), kept as the
+/// reference that tests compare classify and classify_packed against.
+ClassifiedScene classify_reference(Scene scene, Border border = Border::Six);
+
+/// classify for a packed scene: the same labels (label(v) = classify(to_scene(scene)).labels[v])
+/// in 2 bits per voxel. Word-parallel: a row's inside bits are the AND of the x-eroded rows of
+/// its 6- (4 rows) or 26-neighbourhood (9 rows) within the object's box; 64 voxels per step.
+/// Cost O(Σ box voxels / 64); memory: the LabelGrid2 (spec.size() / 4 bytes).
+/// Parallel (TBB over the slices of each object's box), deterministic.
+/// \throws InvalidInput for a border other than 6/26 or an object box outside the grid.
+LabelGrid2 classify_packed(const PackedScene& scene, Border border = Border::Six);
+
 /// Result of one named check on one object.
 struct CheckResult {
-  std::string name;           ///< e.g. "s26_touches_inside", "mr(26,6)"
+  std::string name;  ///< e.g. "s26_touches_inside", "mr(26,6)"
   bool pass = true;
-  std::size_t tested = 0;     ///< points (or configurations) examined
-  std::size_t failed = 0;     ///< points (or configurations) that fail
-  double fraction = 1.0;      ///< fraction that pass (tested − failed) / tested; 1 if tested=0
-  std::vector<Coord> examples;           ///< up to max_examples failing voxels
+  std::size_t tested = 0;       ///< points (or configurations) examined
+  std::size_t failed = 0;       ///< points (or configurations) that fail
+  double fraction = 1.0;        ///< fraction that pass (tested − failed) / tested; 1 if tested=0
+  std::vector<Coord> examples;  ///< up to max_examples failing voxels
   std::map<std::string, std::size_t> histogram;  ///< for class-style checks (mba_class)
-  std::string detail;         ///< one short line, e.g. "Z^3-S has 3 6-components"
+  std::string detail;  ///< one short line, e.g. "Z^3-S has 3 6-components"
 };
 
 struct CheckOptions {
   int max_examples = 5;
+  /// Evaluate the 3×3×3 predicates directly for every point, in one thread (the plain
+  /// implementation, kept as the reference that tests compare the default against). The
+  /// default memoizes them per thread (direct-mapped tables keyed by the 26-bit neighbourhood
+  /// of S and of O) and runs in parallel; the results are identical.
+  bool reference = false;
 };
 
 /// Every named check on one object: o6_connected, s26_touches_inside, s6_touches_inside,

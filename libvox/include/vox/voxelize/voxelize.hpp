@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
@@ -24,8 +25,8 @@ namespace vox {
 /// `padding` empty voxels (≥ 1) are added on every side.
 struct FitOptions {
   int resolution = 64;
-  double voxel_size = 0.0;                       ///< > 0 overrides resolution
-  std::optional<Eigen::AlignedBox3d> box{};      ///< replaces the bounds when set
+  double voxel_size = 0.0;                   ///< > 0 overrides resolution
+  std::optional<Eigen::AlignedBox3d> box{};  ///< replaces the bounds when set
   int padding = 1;
 };
 
@@ -39,8 +40,11 @@ struct FitOptions {
 GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options = {});
 
 enum class VoxelizeMethod {
+  Fast,      ///< triangle rasterizer (default): each triangle decided once on every column of
+             ///< its (y, z) box, crossings sorted per column, filled by winding; TBB over
+             ///< k-slabs. The same (triangle, column) decisions as Stabbing, so the same voxels
   Stabbing,  ///< AABB tree, one plane query per k-slice, triangles binned into their (j,k)
-             ///< columns, exact crossing decisions (default)
+             ///< columns, exact crossing decisions (reference)
   PerVoxel   ///< CGAL::Side_of_triangle_mesh per voxel centre (slow oracle)
 };
 
@@ -50,11 +54,19 @@ enum class VoxelizeMethod {
 /// The mesh is mapped to index space first (p_is = (p_ws − origin) / h, in double); both
 /// methods see the same mapped mesh, so they agree voxel for voxel.
 /// \pre mesh is closed (validate it first). Thread safety: pure function.
+/// Cost (Fast): O(F + columns of the triangles' boxes + voxels), parallel over k-slabs.
 Grid3<std::uint8_t> voxelize_mesh(const TriangleMesh& mesh, const GridSpec& spec,
-                                  VoxelizeMethod method = VoxelizeMethod::Stabbing);
+                                  VoxelizeMethod method = VoxelizeMethod::Fast);
+
+/// voxelize_mesh into a bit-packed grid (1 bit per voxel, spec.size() / 8 bytes): bit v is
+/// set iff mask[v] = 1 for the same method. Fast writes the bits directly (no byte mask).
+BitGrid voxelize_mesh_bits(const TriangleMesh& mesh, const GridSpec& spec,
+                           VoxelizeMethod method = VoxelizeMethod::Fast);
 
 /// Occupancy mask of an analytic primitive by the same centre rule (Primitive::contains).
 Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec);
+/// rasterize into a bit-packed grid (the same voxels, Primitive::contains at spec.world(c)).
+BitGrid rasterize_bits(const Primitive& primitive, const GridSpec& spec);
 
 enum class ComponentPolicy {
   KeepAll,      ///< every 6-component becomes its own object (default; nothing is lost)
@@ -70,16 +82,16 @@ struct SceneInput {
 
 struct SceneOptions {
   ComponentPolicy components = ComponentPolicy::KeepAll;
-  VoxelizeMethod method = VoxelizeMethod::Stabbing;
+  VoxelizeMethod method = VoxelizeMethod::Fast;
 };
 
 /// What voxelization did, for the report: one entry per input.
 struct InputReport {
   std::string name;
-  std::size_t voxels = 0;             ///< voxels of the input before the component policy
-  std::size_t components = 0;         ///< its 6-components
-  std::size_t dropped_voxels = 0;     ///< removed by KeepLargest
-  std::vector<ObjectId> objects;      ///< ids of the objects it became
+  std::size_t voxels = 0;          ///< voxels of the input before the component policy
+  std::size_t components = 0;      ///< its 6-components
+  std::size_t dropped_voxels = 0;  ///< removed by KeepLargest
+  std::vector<ObjectId> objects;   ///< ids of the objects it became
 };
 struct VoxelizeReport {
   std::vector<InputReport> inputs;
@@ -98,6 +110,26 @@ Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec
 
 /// World bounds of the inputs (union).
 Eigen::AlignedBox3d bounds(const std::vector<SceneInput>& inputs);
+
+/// voxelize_scene for large grids: the same objects (ids, names, voxels, report, errors) as
+/// voxelize_scene, each stored as a row-aligned bit box over its bounding box (PackedScene)
+/// instead of a dense 16-bit id grid. 6-components are found on the row runs of each input's
+/// bit mask (union-find over runs; no per-voxel label grid). Peak memory: two bit grids of the
+/// whole scene (the input being voxelized and the union of the earlier inputs, for the overlap
+/// check) plus the objects' boxes (1 bit per box voxel) and 16 bytes per run.
+PackedScene voxelize_scene_packed(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                                  const SceneOptions& options = {},
+                                  VoxelizeReport* report = nullptr);
+
+/// The 6-components of a bit mask as boxes, in the order of components6 (by first voxel in
+/// linear order), each with its voxel count in `voxels` (ids and names left empty).
+std::vector<PackedObject> components6_packed(const BitGrid& mask);
+
+/// Dense form of a packed scene (for tests and small grids): ids[v] = the object holding v.
+Scene to_scene(const PackedScene& packed);
+/// Packed form of a dense scene: one bit box per object of scene.objects (ids and names kept;
+/// voxels recounted from the grid). Objects with no voxel get an empty box.
+PackedScene to_packed(const Scene& scene);
 
 /// Label the 6-components of a mask: returns a grid of component numbers (0 = not in mask,
 /// 1..n in order of their first voxel in linear order) and n.

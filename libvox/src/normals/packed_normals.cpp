@@ -1,0 +1,226 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Surface points and `tw` normals of packed scenes (bit boxes + 2-bit labels), for grids too
+// large for dense id grids. Bit-for-bit the dense results: the window terms below are built by
+// the same formulas as normals.cpp's tw kernel (weight, 2^-40 rounding, order-free int64 sum),
+// and the fallback follows the same documented order; tests compare both on random scenes.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vox/core/error.hpp"
+#include "vox/normals/normals.hpp"
+
+namespace vox {
+namespace {
+
+constexpr double kFixedScale = 1099511627776.0;  // 2^40, as normals.cpp
+constexpr int kMaxRadius = 16;
+
+using Fixed3 = std::array<std::int64_t, 3>;
+
+std::int64_t to_fixed(double x) {
+  return std::llround(x * kFixedScale);
+}
+
+double tw_weight(const NormalSpec& s, double d) {
+  switch (s.weight) {
+    case NormalSpec::Weight::One:
+      return 1.0;
+    case NormalSpec::Weight::InverseDistance:
+      return 1.0 / d;
+    case NormalSpec::Weight::Hat:
+      return std::max(0.0, 1.0 - d / (s.radius + 1));
+    case NormalSpec::Weight::Gauss: {
+      const double sigma = s.radius / 2.0;
+      return std::exp(-d * d / (2 * sigma * sigma));
+    }
+  }
+  return 1.0;
+}
+
+struct Term {
+  Coord offset;
+  Fixed3 value;
+};
+
+std::vector<Term> tw_terms(const NormalSpec& s) {
+  std::vector<Term> terms;
+  const int r = s.radius;
+  for (int k = -r; k <= r; ++k)
+    for (int j = -r; j <= r; ++j)
+      for (int i = -r; i <= r; ++i) {
+        const Coord o{i, j, k};
+        const int d2 = i * i + j * j + k * k;
+        if (d2 == 0) continue;
+        if (s.window == NormalSpec::Window::Ball && d2 > r * r) continue;
+        const double d = std::sqrt(static_cast<double>(d2));
+        const double c = tw_weight(s, d) / d;
+        const Fixed3 v{to_fixed(c * i), to_fixed(c * j), to_fixed(c * k)};
+        if (v != Fixed3{0, 0, 0}) terms.push_back({o, v});
+      }
+  return terms;
+}
+
+Vec3 fallback_direction(const BoxBits& obj, Coord p) {
+  static constexpr std::array<Coord, 6> kOrder = {
+      {{0, 0, 1}, {0, 0, -1}, {0, 1, 0}, {0, -1, 0}, {1, 0, 0}, {-1, 0, 0}}};
+  Vec3 s = Vec3::Zero();
+  const Coord* first = nullptr;
+  for (const Coord& o : kOrder)
+    if (!obj.get(p + o)) {
+      s += o.vec();
+      if (!first) first = &o;
+    }
+  if (s != Vec3::Zero()) return s.normalized();
+  if (first) return first->vec();
+  return Vec3(0, 0, 1);
+}
+
+std::string coord_str(Coord c) {
+  return "(" + std::to_string(c.i) + "," + std::to_string(c.j) + "," + std::to_string(c.k) + ")";
+}
+
+}  // namespace
+
+SurfacePoints surface_points(const PackedScene& scene, const LabelGrid2& labels) {
+  const GridSpec& spec = scene.spec;
+  if (labels.spec() != spec)
+    throw InvalidInput("surface_points: label grid and scene grid have different geometry");
+  const int nx = spec.dims[0], ny = spec.dims[1], nz = spec.dims[2];
+  const std::size_t sxy = static_cast<std::size_t>(nx) * ny;
+  const auto& words = labels.words();
+  std::vector<SurfacePoints> per_slice(static_cast<std::size_t>(std::max(nz, 0)));
+  tbb::parallel_for(0, nz, [&](int k) {
+    // Objects whose box meets slice k (usually a few).
+    std::vector<const PackedObject*> here;
+    for (const PackedObject& o : scene.objects)
+      if (o.bits.lo().k <= k && k < o.bits.hi().k) here.push_back(&o);
+    SurfacePoints& out = per_slice[k];
+    const std::size_t v0 = sxy * k, v1 = sxy * (k + 1);
+    for (std::size_t w = v0 / 32; w <= (v1 - 1) / 32; ++w) {
+      std::uint64_t x = words[w];
+      // Surface = code 01: low bit set, high bit clear.
+      std::uint64_t s = x & ~(x >> 1) & 0x5555555555555555ull;
+      while (s) {
+        const std::size_t v = w * 32 + static_cast<std::size_t>(std::countr_zero(s)) / 2;
+        s &= s - 1;
+        if (v < v0 || v >= v1) continue;
+        const Coord c = spec.coord(v);
+        ObjectId id = 0;
+        for (const PackedObject* o : here)
+          if (o->bits.get(c)) {
+            id = o->info.id;
+            break;
+          }
+        if (id == 0)
+          throw InvalidInput("surface_points: surface voxel " + coord_str(c) +
+                             " belongs to no object");
+        out.points.push_back(c);
+        out.objects.push_back(id);
+      }
+    }
+  });
+  SurfacePoints all;
+  std::size_t total = 0;
+  for (const auto& s : per_slice) total += s.size();
+  all.points.reserve(total);
+  all.objects.reserve(total);
+  for (auto& s : per_slice) {
+    all.points.insert(all.points.end(), s.points.begin(), s.points.end());
+    all.objects.insert(all.objects.end(), s.objects.begin(), s.objects.end());
+    SurfacePoints().points.swap(s.points);
+    std::vector<ObjectId>().swap(s.objects);
+  }
+  return all;
+}
+
+std::vector<Vec3> estimate_normals_packed(const PackedScene& scene, const SurfacePoints& points,
+                                          const NormalSpec& spec, NormalStats* stats) {
+  if (spec.kind != NormalSpec::Kind::ThurmerWuthrich)
+    throw InvalidInput("estimate_normals_packed: only tw / zh normals on packed scenes, got '" +
+                       spec.name() + "'");
+  if (spec.radius < 1 || spec.radius > kMaxRadius)
+    throw InvalidInput("estimate_normals_packed '" + spec.name() + "': radius outside 1.." +
+                       std::to_string(kMaxRadius));
+  if (points.objects.size() != points.points.size())
+    throw InvalidInput("estimate_normals_packed: " + std::to_string(points.points.size()) +
+                       " points but " + std::to_string(points.objects.size()) + " object ids");
+  // Object id -> index into scene.objects.
+  std::vector<int> index(65536, -1);
+  for (std::size_t n = 0; n < scene.objects.size(); ++n)
+    index[scene.objects[n].info.id] = static_cast<int>(n);
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const ObjectId id = points.objects[n];
+    if (id == 0 || index[id] < 0)
+      throw InvalidInput("estimate_normals_packed: point " + coord_str(points.points[n]) +
+                         " has object id " + std::to_string(id) + ", not in the scene");
+  }
+  const std::vector<Term> terms = tw_terms(spec);
+  const int r = spec.radius;
+  std::vector<Vec3> out(points.size());
+  std::vector<std::uint8_t> fell_back(points.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      std::vector<std::ptrdiff_t> row_delta(terms.size());
+                      int cached = -1;
+                      for (std::size_t n = range.begin(); n != range.end(); ++n) {
+                        const int oi = index[points.objects[n]];
+                        const BoxBits& B = scene.objects[oi].bits;
+                        if (oi != cached) {
+                          const auto& d = B.dims();
+                          for (std::size_t t = 0; t < terms.size(); ++t)
+                            row_delta[t] = (static_cast<std::ptrdiff_t>(terms[t].offset.j) +
+                                            static_cast<std::ptrdiff_t>(d[1]) * terms[t].offset.k) *
+                                           static_cast<std::ptrdiff_t>(B.words_per_row());
+                          cached = oi;
+                        }
+                        const Coord p = points.points[n];
+                        const Coord l = p - B.lo();
+                        const auto& d = B.dims();
+                        Fixed3 acc{0, 0, 0};
+                        const bool interior = l.i >= r && l.j >= r && l.k >= r && l.i + r < d[0] &&
+                                              l.j + r < d[1] && l.k + r < d[2];
+                        if (interior) {
+                          const std::uint64_t* base = B.row(l.j, l.k);
+                          for (std::size_t t = 0; t < terms.size(); ++t) {
+                            const int i = l.i + terms[t].offset.i;
+                            if (!((base[row_delta[t] + (i >> 6)] >> (i & 63)) & 1u)) {
+                              acc[0] += terms[t].value[0];
+                              acc[1] += terms[t].value[1];
+                              acc[2] += terms[t].value[2];
+                            }
+                          }
+                        } else {
+                          for (const Term& t : terms)
+                            if (!B.get(p + t.offset)) {
+                              acc[0] += t.value[0];
+                              acc[1] += t.value[1];
+                              acc[2] += t.value[2];
+                            }
+                        }
+                        if (acc[0] == 0 && acc[1] == 0 && acc[2] == 0) {
+                          out[n] = fallback_direction(B, p);
+                          fell_back[n] = 1;
+                        } else {
+                          out[n] = Vec3(static_cast<double>(acc[0]), static_cast<double>(acc[1]),
+                                        static_cast<double>(acc[2]))
+                                       .normalized();
+                        }
+                      }
+                    });
+  if (stats) {
+    stats->points = points.size();
+    stats->fallbacks =
+        static_cast<std::size_t>(std::count(fell_back.begin(), fell_back.end(), std::uint8_t{1}));
+  }
+  return out;
+}
+
+}  // namespace vox
