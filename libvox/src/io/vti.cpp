@@ -285,7 +285,8 @@ VoxelValues parse_vti(std::string_view data, const Reporter& fail) {
   std::vector<ArrayDesc> arrays;
   std::vector<std::string> stack;
   bool seen_vtk = false, in_cell = false, in_point = false, seen_piece = false;
-  std::size_t appended_base = std::string_view::npos;
+  std::size_t appended_base = std::string_view::npos, appended_end = 0;
+  bool closed_vtk = false;
   std::string appended_encoding;
   std::size_t p = 0;
   int tags = 0;
@@ -312,6 +313,7 @@ VoxelValues parse_vti(std::string_view data, const Reporter& fail) {
       if (stack.empty() || stack.back() != t.name)
         fail.io("malformed XML: unexpected </" + t.name + ">");
       stack.pop_back();
+      if (t.name == "VTKFile") closed_vtk = true;
       if (t.name == "CellData") in_cell = false;
       if (t.name == "PointData") in_point = false;
       continue;
@@ -353,11 +355,23 @@ VoxelValues parse_vti(std::string_view data, const Reporter& fail) {
         if (!std::isspace(static_cast<unsigned char>(data[q])))
           fail.io("unexpected text before the AppendedData '_' marker");
       appended_base = u + 1;
+      // The binary part ends at the last "</AppendedData>", followed by "</VTKFile>" only.
+      appended_end = data.rfind("</AppendedData>");
+      if (appended_end == std::string_view::npos || appended_end < appended_base)
+        fail.io("truncated: no </AppendedData> after the appended data");
+      std::string_view tail = data.substr(appended_end + 15);
+      while (!tail.empty() && std::isspace(static_cast<unsigned char>(tail.front())))
+        tail.remove_prefix(1);
+      while (!tail.empty() && std::isspace(static_cast<unsigned char>(tail.back())))
+        tail.remove_suffix(1);
+      if (tail != "</VTKFile>") fail.io("truncated: the file does not end with </VTKFile>");
+      closed_vtk = true;
       break;  // the rest is binary
     }
     if (!t.self_closing) stack.push_back(t.name);
   }
   if (!seen_vtk) fail.io("not a VTK XML file (no VTKFile element)");
+  if (!closed_vtk) fail.io("truncated XML: no </VTKFile>");
   if (file_attrs["type"] != "ImageData")
     fail.io("VTK file of type " + printable(file_attrs["type"]) + " (expected ImageData)");
   if (image_attrs.empty()) fail.io("no ImageData element");
@@ -489,7 +503,7 @@ VoxelValues parse_vti(std::string_view data, const Reporter& fail) {
       std::int64_t off = 0;
       if (!parse_int(attr("offset"), off) || off < 0)
         fail.io("array '" + name + "' has a bad offset " + printable(attr("offset")));
-      const std::string_view rest = data.substr(appended_base);
+      const std::string_view rest = data.substr(appended_base, appended_end - appended_base);
       if (static_cast<std::uint64_t>(off) > rest.size())
         fail.io("array '" + name + "' offset beyond the end of the file");
       bound = rest.size() - static_cast<std::size_t>(off);
