@@ -477,6 +477,70 @@ bool DiscreteRay::next(Coord& out) {
   return false;
 }
 
+std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
+  std::int32_t n = 0;
+  if (m_mode == Mode::Walk6) {
+    for (;;) {
+      const int m = choose();
+      if (m_rem[m] == 0) return n;  // next() ends the ray
+      const int c = m_v[m] + m_s[m];
+      if (c < lo[m] || c > hi[m]) return n;
+      step6(m);
+      ++n;
+    }
+  }
+  if (m_mode == Mode::Line26) {
+    // The voxel of the next slice, computed as next26 does, committed only if it is inside.
+    const int a = m_a, b0 = m_b[0], b1 = m_b[1];
+    for (;;) {
+      if (m_t == m_t_last) {
+        // next26 would now append the voxel containing the target, if it differs.
+        const Coord f = m_final;
+        const bool listed = m_has_final && f != Coord{m_v[0], m_v[1], m_v[2]} &&
+                            GridSpec{{m_dims[0], m_dims[1], m_dims[2]}}.contains(f);
+        if (listed && f.i >= lo[0] && f.i <= hi[0] && f.j >= lo[1] && f.j <= hi[1] &&
+            f.k >= lo[2] && f.k <= hi[2]) {
+          m_mode = Mode::Done;
+          return n + 1;
+        }
+        return n;  // next() appends the final voxel (outside the box) or ends
+      }
+      const Wide r0 = m_r[0] + m_w[0], r1 = m_r[1] + m_w[1];
+      const bool f0 = r0 >= 0, f1 = r1 >= 0;
+      const int va = m_v[a] + m_s[a];
+      const int v0 = m_v[b0] + (f0 ? m_s[b0] : 0);
+      const int v1 = m_v[b1] + (f1 ? m_s[b1] : 0);
+      if (va < lo[a] || va > hi[a] || v0 < lo[b0] || v0 > hi[b0] || v1 < lo[b1] || v1 > hi[b1])
+        return n;
+      if (static_cast<unsigned>(va) >= static_cast<unsigned>(m_dims[a]) ||
+          static_cast<unsigned>(v0) >= static_cast<unsigned>(m_dims[b0]) ||
+          static_cast<unsigned>(v1) >= static_cast<unsigned>(m_dims[b1]))
+        return n;  // next() ends the ray
+      ++m_t;
+      m_v[a] = va;
+      m_v[b0] = v0;
+      m_v[b1] = v1;
+      m_r[0] = r0 - (f0 ? m_two_a : Wide(0));
+      m_r[1] = r1 - (f1 ? m_two_a : Wide(0));
+      ++n;
+    }
+  }
+  return n;
+}
+
+std::int32_t DiscreteRay::count_rest() {
+  std::int32_t n = 0;
+  Coord q;
+  if (m_mode == Mode::Walk6 || m_mode == Mode::Line26) {
+    // Unbounded box: only the ray's own end stops the skip; then next() lists at most the
+    // final voxel of a 26 point target.
+    const int lo[3] = {INT_MIN, INT_MIN, INT_MIN}, hi[3] = {INT_MAX, INT_MAX, INT_MAX};
+    n = skip_within(lo, hi);
+  }
+  while (next(q)) ++n;
+  return n;
+}
+
 RayOptions parse_ray_options(const std::string& text) {
   if (text == "26") return {RayModel::TwentySix, TiePolicy::FixedAxisOrder};
   if (text == "6") return {RayModel::Six, TiePolicy::FixedAxisOrder};

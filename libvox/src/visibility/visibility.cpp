@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "vox/visibility/visibility.hpp"
 
+#include "visibility/detail.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -53,38 +55,6 @@ const char* to_string(PointState s) {
   }
   return "?";
 }
-
-namespace {
-
-/// Perspective centre in index space, after checking that it is usable.
-void check_camera(const ClassifiedScene& scene, const Camera& camera) {
-  if (!camera.is_perspective()) return;
-  const Vec3 c_is = scene.spec().index(camera.centre());
-  if (!c_is.allFinite()) throw InvalidInput("camera centre is not finite");
-  // The centre lies in the closed cube of voxel round(c_is); it must not be an object voxel
-  // (nor on the boundary of one: check every voxel whose closed cube contains c).
-  for (int a = 0; a < 3; ++a)
-    if (c_is[a] < -1.0 || c_is[a] > scene.spec().dims[a]) return;  // outside the grid
-  Coord lo{}, hi{};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<int>(std::ceil(c_is[a] - 0.5));
-    hi[a] = static_cast<int>(std::floor(c_is[a] + 0.5));
-  }
-  for (int k = lo.k; k <= hi.k; ++k)
-    for (int j = lo.j; j <= hi.j; ++j)
-      for (int i = lo.i; i <= hi.i; ++i) {
-        const Coord q{i, j, k};
-        if (const ObjectId id = scene.scene.ids.get(q); id != 0) {
-          std::ostringstream msg;
-          msg << "camera centre (" << camera.centre().x() << "," << camera.centre().y() << ","
-              << camera.centre().z() << ") lies inside object " << id << " (voxel " << i << "," << j
-              << "," << k << ")";
-          throw InvalidInput(msg.str());
-        }
-      }
-}
-
-}  // namespace
 
 VisibilityIndex::VisibilityIndex(const ClassifiedScene& scene, const SurfacePoints& points,
                                  bool mixed_rays) {
@@ -147,15 +117,9 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
         occludes = false;
         break;
       case Criterion::Kind::HalfSpace: {
-        // Sect. 3.3-3.4: plane T contains the projection ray r̃_p and is orthogonal to the
-        // plane spanned by r̃_p and N_q; its normal in that plane is N⊥. q occludes p unless p's
-        // projection ray passes strictly on the outer side of q's local surface, i.e. unless
-        // q − p lies strictly on the side opposite to N⊥.
         const std::int32_t m = index.find(spec.linear(q));
         VOX_ASSERT(m >= 0);
-        const Vec3& nq = normals[static_cast<std::size_t>(m)];
-        const Vec3 nperp = nq - nq.dot(r) * r;
-        occludes = nperp.squaredNorm() <= eps2 || nperp.dot((q - p).vec()) >= 0.0;
+        occludes = detail::halfspace_occludes(normals[static_cast<std::size_t>(m)], r, q, p, eps2);
         break;
       }
     }
@@ -171,16 +135,13 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
   return out;
 }
 
-std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
-                                                const SurfacePoints& points,
-                                                const std::vector<Vec3>& normals,
-                                                const Camera& camera,
-                                                const VisibilityOptions& options) {
-  if (normals.size() != points.size())
-    throw InvalidInput("visibility: " + std::to_string(normals.size()) + " normals for " +
-                       std::to_string(points.size()) + " surface points");
-  if (!(options.parallel_eps >= 0.0)) throw InvalidInput("visibility: parallel_eps must be >= 0");
-  check_camera(scene, camera);
+std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
+                                                          const SurfacePoints& points,
+                                                          const std::vector<Vec3>& normals,
+                                                          const Camera& camera,
+                                                          const VisibilityOptions& options) {
+  detail::check_inputs(points, normals, options);
+  detail::check_camera(scene, camera);
   const VisibilityIndex index(scene, points, options.rays.model == RayModel::Mixed);
   std::vector<PointVisibility> out(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& r) {

@@ -99,6 +99,18 @@ class DiscreteRay {
   bool next(Coord& out);
   /// False iff the conversion of u to integers had to round (see the file comment).
   bool is_exact() const { return m_exact; }
+  /// Consume the upcoming voxels of the ray while they lie in the box [lo, hi] (inclusive,
+  /// index space), without listing them; returns how many were consumed. Afterwards next()
+  /// continues with the first voxel outside the box, exactly as if those voxels had been
+  /// listed by next(). Supported for TwentySix and Six with FixedAxisOrder (Supercover and
+  /// Mixed: consumes nothing and returns 0). Cost: one integer step per consumed voxel, no
+  /// memory reads.
+  std::int32_t skip_within(const int lo[3], const int hi[3]);
+  /// Consume the rest of the ray; returns the number of voxels next() would still list.
+  std::int32_t count_rest();
+  /// After next() returned a voxel: true unless it was a Supercover block voxel with more
+  /// voxels of the same 2x2(x2) block still to come (the walk's own voxel comes last).
+  bool at_walk_voxel() const { return m_npending == 0; }
 
  private:
   __extension__ typedef __int128 Wide;

@@ -3,11 +3,13 @@
 /// \file Visibility criteria (DESIGN.md, Visibility criteria; the paper's Sect. 3).
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "vox/camera/camera.hpp"
+#include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/ray/discrete_ray.hpp"
@@ -48,9 +50,111 @@ struct VisibilityOptions {
 };
 
 /// Decide every surface point (same order as `points`, normals aligned with it). Parallel over
-/// points (TBB); the output does not depend on the thread count.
+/// points (TBB); the output does not depend on the thread count. Uses the fast path
+/// (VisibilityAccel, built here for this call); the result is identical to
+/// compute_visibility_reference (state, blocker and steps; tested).
 /// \throws InvalidInput if the perspective centre lies in an object voxel or outside is NaN.
 std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options);
+
+/// The plain implementation (dense labels, one DiscreteRay per point, every voxel read up to
+/// the deciding voxel or the grid exit): the reference the fast path is tested against.
+/// Same contract as compute_visibility.
+std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
+                                                          const SurfacePoints& points,
+                                                          const std::vector<Vec3>& normals,
+                                                          const Camera& camera,
+                                                          const VisibilityOptions& options);
+
+struct VisibilityAccelOptions {
+  /// Also build the 26-dilated occupancy that RayModel::Mixed needs (1 byte per voxel, dense:
+  /// avoid at 2048^3; 26 and 6 rays need nothing per voxel).
+  bool mixed_rays = false;
+};
+
+/// Acceleration structure of the fast path, built once per scene and reused for any number of
+/// views, criteria and ray models (index space). Built from 2-bit labels (no ClassifiedScene
+/// needed) or from a ClassifiedScene; it keeps no reference to its inputs.
+///
+/// Layout: the grid is cut into bricks of 8^3 voxels. A brick is empty, full (every in-grid
+/// voxel Inside) or mixed; only mixed bricks store their voxels (a 512-bit surface mask, a
+/// 512-bit inside mask and per-slice ranks, ~150 bytes). The surface points are numbered in
+/// brick order; `perm` maps that number back to the index in `points`, so the normal of a
+/// surface voxel met by a ray is one brick lookup, one popcount and one array read. Plus the
+/// bounding box of all object voxels. Memory: 4 bytes per brick (0.06 bit per voxel) + ~150
+/// bytes per mixed brick + 4 bytes per surface point (+ 1 byte per voxel with mixed_rays).
+/// Immutable after construction; thread-safe.
+class VisibilityAccel {
+ public:
+  /// \pre points are exactly the Surface voxels of `labels`, in increasing linear order
+  /// (as surface_points() returns them). \throws InvalidInput otherwise.
+  VisibilityAccel(const LabelGrid2& labels, const SurfacePoints& points,
+                  const VisibilityAccelOptions& options = {});
+  VisibilityAccel(const ClassifiedScene& scene, const SurfacePoints& points,
+                  const VisibilityAccelOptions& options = {});
+
+  const GridSpec& spec() const { return m_spec; }
+  std::size_t point_count() const { return m_perm.size(); }
+  bool has_mixed_rays() const { return m_near.size() != 0; }
+  /// Label of an in-grid voxel (Empty outside the grid).
+  Label label(Coord c) const;
+  /// Index in `points` of the surface voxel c, or −1 (c not a surface voxel).
+  std::int32_t point_index(Coord c) const;
+  /// Bytes held (tables, masks, permutation).
+  std::size_t memory_bytes() const;
+  /// Bounding box of the object voxels (lo > hi when there is none).
+  Coord box_lo() const { return m_lo; }
+  Coord box_hi() const { return m_hi; }
+
+  // --- internals shared with the implementation ---------------------------------------------
+  static constexpr int kBrickBits = 3;
+  static constexpr int kBrick = 1 << kBrickBits;
+  enum : std::uint32_t { kEmptyBrick = 0, kFullBrick = 1, kFirstSlot = 2 };
+  struct MixedBrick {
+    std::uint64_t surface[kBrick];  ///< bit x + 8y of word z (brick-local coordinates)
+    std::uint64_t inside[kBrick];
+    std::uint32_t base;          ///< brick-order number of its first surface voxel
+    std::uint16_t rank[kBrick];  ///< surface voxels in the words before word z
+  };
+  const std::uint32_t* brick_table() const { return m_bricks.data(); }
+  const MixedBrick* mixed_bricks() const { return m_mixed.data(); }
+  const std::int32_t* perm() const { return m_perm.data(); }
+  const std::array<int, 3>& brick_dims() const { return m_nb; }
+  const Grid3<std::uint8_t>& near26() const { return m_near; }
+
+ private:
+  void build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occupancy,
+                    const VisibilityAccelOptions& options);
+  std::int32_t rank_of(Coord c) const;  ///< brick-order number of surface voxel c, or −1
+  GridSpec m_spec;
+  std::array<int, 3> m_nb{0, 0, 0};
+  std::vector<std::uint32_t> m_bricks;  ///< kEmptyBrick, kFullBrick or kFirstSlot + slot
+  std::vector<MixedBrick> m_mixed;
+  std::vector<std::int32_t> m_perm;  ///< brick-order number -> index in points
+  Coord m_lo{0, 0, 0}, m_hi{-1, -1, -1};
+  Grid3<std::uint8_t> m_near;  ///< dilate26(objects), only with mixed_rays
+};
+
+/// The fast path on a prebuilt structure: same contract and same results as
+/// compute_visibility_reference. `points` and `normals` as given to the accel's constructor
+/// (normals may differ between calls). Cost: ortho rays share one precomputed step table;
+/// empty bricks are passed in one jump along the same discrete ray, the walk stops deciding
+/// once the ray has left the objects' bounding box. Parallel over points (TBB).
+/// \throws InvalidInput as compute_visibility, or for Mixed rays on an accel built without
+/// mixed_rays.
+std::vector<PointVisibility> compute_visibility(const VisibilityAccel& accel,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options);
+
+/// The fast path on 2-bit packed labels (no ClassifiedScene): builds a VisibilityAccel
+/// (with mixed_rays iff options ask for Mixed rays) and decides every point. The camera
+/// error names the voxel but not the object (the labels hold no ids).
+std::vector<PointVisibility> compute_visibility(const LabelGrid2& labels,
                                                 const SurfacePoints& points,
                                                 const std::vector<Vec3>& normals,
                                                 const Camera& camera,

@@ -1,0 +1,552 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The fast visibility path (DESIGN.md: "an optimized traversal must return exactly what the
+// plain one returns"). Same rays (the DiscreteRay walks, or for orthographic cameras a table
+// recorded from one DiscreteRay), same decisions, same step counts as the reference in
+// visibility.cpp; faster because
+//  - labels live in 8^3 bricks: empty and full bricks are one table entry, mixed bricks two
+//    512-bit masks (cache-resident even at 512^3), and the normal of a surface voxel is found
+//    by a popcount rank instead of a binary search;
+//  - an empty brick is passed in one jump along the same discrete ray (table index arithmetic
+//    for orthographic rays, integer DDA steps without memory reads otherwise);
+//  - once a ray has left the bounding box of all object voxels nothing can stop it: the rest
+//    of the ray is only counted (steps), not read.
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <bit>
+#include <climits>
+#include <optional>
+
+#include "visibility/detail.hpp"
+#include "vox/visibility/visibility.hpp"
+
+namespace vox {
+namespace {
+
+using Accel = VisibilityAccel;
+using MixedBrick = VisibilityAccel::MixedBrick;
+constexpr int kB = Accel::kBrick;
+constexpr int kBits = Accel::kBrickBits;
+
+/// 8 labels packed 2 bits each (label n in bits 2n, 2n+1) -> surface and inside bytes.
+inline void split8(std::uint32_t chunk, std::uint8_t& surface, std::uint8_t& inside) {
+  auto compress = [](std::uint32_t x) {  // bits 0,2,4,..,14 -> bits 0..7
+    x &= 0x5555u;
+    x = (x | (x >> 1)) & 0x3333u;
+    x = (x | (x >> 2)) & 0x0f0fu;
+    x = (x | (x >> 4)) & 0x00ffu;
+    return static_cast<std::uint8_t>(x);
+  };
+  const std::uint32_t lo = chunk & 0x5555u, hi = (chunk >> 1) & 0x5555u;
+  surface = compress(lo & ~hi);
+  inside = compress(hi & ~lo);
+}
+
+/// n <= 8 labels of a LabelGrid2 starting at linear index idx, packed as split8 expects.
+inline std::uint32_t chunk_packed(const std::vector<std::uint64_t>& w, std::size_t idx, int n) {
+  const std::size_t wi = idx >> 5;
+  const unsigned sh = 2 * static_cast<unsigned>(idx & 31);
+  std::uint64_t v = w[wi] >> sh;
+  if (sh > 48 && wi + 1 < w.size()) v |= w[wi + 1] << (64 - sh);
+  return static_cast<std::uint32_t>(v & ((std::uint64_t{1} << (2 * n)) - 1));
+}
+
+inline std::uint32_t chunk_dense(const std::vector<Label>& l, std::size_t idx, int n) {
+  std::uint32_t v = 0;
+  for (int t = 0; t < n; ++t) v |= static_cast<std::uint32_t>(l[idx + t]) << (2 * t);
+  return v;
+}
+
+inline std::size_t brick_id(const std::array<int, 3>& nb, int x, int y, int z) {
+  return static_cast<std::size_t>(x >> kBits) +
+         static_cast<std::size_t>(nb[0]) *
+             (static_cast<std::size_t>(y >> kBits) +
+              static_cast<std::size_t>(nb[1]) * static_cast<std::size_t>(z >> kBits));
+}
+
+}  // namespace
+
+// ---- construction ---------------------------------------------------------------------------
+
+template <class Chunk>
+static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<int, 3>& nb,
+                         std::vector<std::uint32_t>& table, std::vector<MixedBrick>& mixed,
+                         Coord& lo, Coord& hi) {
+  const int n[3] = {spec.dims[0], spec.dims[1], spec.dims[2]};
+  for (int a = 0; a < 3; ++a) nb[a] = (n[a] + kB - 1) / kB;
+  lo = {INT_MAX, INT_MAX, INT_MAX};
+  hi = {INT_MIN, INT_MIN, INT_MIN};
+  table.assign(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2], Accel::kEmptyBrick);
+  struct Slab {
+    std::vector<std::pair<std::size_t, MixedBrick>> mixed;
+    Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+  };
+  std::vector<Slab> slabs(static_cast<std::size_t>(nb[2]));
+  tbb::parallel_for(0, nb[2], [&](int bz) {
+    Slab& slab = slabs[static_cast<std::size_t>(bz)];
+    std::vector<MixedBrick> tmp(static_cast<std::size_t>(nb[0]));
+    std::vector<int> inside_count(static_cast<std::size_t>(nb[0]));
+    std::vector<int> occ_count(static_cast<std::size_t>(nb[0]));
+    const int z0 = bz * kB, z1 = std::min(z0 + kB, n[2]);
+    for (int by = 0; by < nb[1]; ++by) {
+      const int y0 = by * kB, y1 = std::min(y0 + kB, n[1]);
+      for (auto& t : tmp) t = MixedBrick{};
+      std::fill(inside_count.begin(), inside_count.end(), 0);
+      std::fill(occ_count.begin(), occ_count.end(), 0);
+      for (int z = z0; z < z1; ++z)
+        for (int y = y0; y < y1; ++y) {
+          const std::size_t row = spec.linear({0, y, z});
+          for (int bx = 0; bx < nb[0]; ++bx) {
+            const int x0 = bx * kB, w = std::min(kB, n[0] - x0);
+            const std::uint32_t c = chunk(row + static_cast<std::size_t>(x0), w);
+            if (c == 0) continue;
+            std::uint8_t s = 0, in = 0;
+            split8(c, s, in);
+            const unsigned sh = static_cast<unsigned>(kB * (y - y0));
+            tmp[bx].surface[z - z0] |= std::uint64_t{s} << sh;
+            tmp[bx].inside[z - z0] |= std::uint64_t{in} << sh;
+            inside_count[bx] += std::popcount(in);
+            const unsigned occ = s | in;
+            if (occ == 0) continue;
+            occ_count[bx] += std::popcount(occ);
+            slab.lo = {std::min(slab.lo.i, x0 + std::countr_zero(occ)), std::min(slab.lo.j, y),
+                       std::min(slab.lo.k, z)};
+            slab.hi = {std::max(slab.hi.i, x0 + 31 - std::countl_zero(occ)), std::max(slab.hi.j, y),
+                       std::max(slab.hi.k, z)};
+          }
+        }
+      for (int bx = 0; bx < nb[0]; ++bx) {
+        if (occ_count[bx] == 0) continue;
+        const int cells = std::min(kB, n[0] - bx * kB) * (y1 - y0) * (z1 - z0);
+        const std::size_t id = brick_id(nb, bx * kB, y0, z0);
+        if (inside_count[bx] == cells) {
+          table[id] = Accel::kFullBrick;
+        } else {
+          slab.mixed.emplace_back(id, tmp[bx]);
+        }
+      }
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& s : slabs) total += s.mixed.size();
+  mixed.clear();
+  mixed.reserve(total);
+  std::uint32_t base = 0;
+  for (auto& s : slabs) {
+    for (auto& [id, m] : s.mixed) {
+      table[id] = Accel::kFirstSlot + static_cast<std::uint32_t>(mixed.size());
+      m.base = base;
+      std::uint32_t r = 0;
+      for (int w = 0; w < kB; ++w) {
+        m.rank[w] = static_cast<std::uint16_t>(r);
+        r += static_cast<std::uint32_t>(std::popcount(m.surface[w]));
+      }
+      base += r;
+      mixed.push_back(m);
+    }
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], s.lo[a]), hi[a] = std::max(hi[a], s.hi[a]);
+  }
+  if (lo.i > hi.i) lo = {0, 0, 0}, hi = {-1, -1, -1};  // no object voxel
+}
+
+void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occ,
+                                   const VisibilityAccelOptions& options) {
+  std::size_t surfaces = 0;
+  for (const auto& m : m_mixed)
+    surfaces += static_cast<std::size_t>(m.rank[kB - 1] + std::popcount(m.surface[kB - 1]));
+  if (points.size() != surfaces)
+    throw InvalidInput("visibility: " + std::to_string(points.size()) +
+                       " surface points given, the labels have " + std::to_string(surfaces) +
+                       " surface voxels");
+  m_perm.assign(surfaces, -1);
+  std::size_t prev = 0;
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const Coord c = points.points[n];
+    if (!m_spec.contains(c)) throw InvalidInput("visibility: surface point outside the grid");
+    const std::size_t lin = m_spec.linear(c);
+    if (n > 0 && lin <= prev)
+      throw InvalidInput("visibility: surface points must be in increasing linear order");
+    prev = lin;
+    const std::int32_t slot = rank_of(c);
+    if (slot < 0) throw InvalidInput("visibility: a given surface point is not a surface voxel");
+    m_perm[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(n);
+  }
+  if (options.mixed_rays) {
+    Grid3<std::uint8_t> objects;
+    if (occ) {
+      objects = *occ;
+    } else {
+      objects = Grid3<std::uint8_t>(m_spec, 0);
+      tbb::parallel_for(0, m_spec.dims[2], [&](int k) {
+        for (int j = 0; j < m_spec.dims[1]; ++j)
+          for (int i = 0; i < m_spec.dims[0]; ++i)
+            objects.at({i, j, k}) = label({i, j, k}) != Label::Empty;
+      });
+    }
+    m_near = dilate26(objects);
+  }
+}
+
+VisibilityAccel::VisibilityAccel(const LabelGrid2& labels, const SurfacePoints& points,
+                                 const VisibilityAccelOptions& options)
+    : m_spec(labels.spec()) {
+  const auto& w = labels.words();
+  build_bricks(
+      m_spec, [&](std::size_t idx, int n) { return chunk_packed(w, idx, n); }, m_nb, m_bricks,
+      m_mixed, m_lo, m_hi);
+  build_common(points, nullptr, options);
+}
+
+VisibilityAccel::VisibilityAccel(const ClassifiedScene& scene, const SurfacePoints& points,
+                                 const VisibilityAccelOptions& options)
+    : m_spec(scene.spec()) {
+  if (scene.labels.spec().dims != m_spec.dims)
+    throw InvalidInput("visibility: labels and ids have different grids");
+  const auto& l = scene.labels.data();
+  build_bricks(
+      m_spec, [&](std::size_t idx, int n) { return chunk_dense(l, idx, n); }, m_nb, m_bricks,
+      m_mixed, m_lo, m_hi);
+  build_common(points, nullptr, options);
+}
+
+std::int32_t VisibilityAccel::rank_of(Coord c) const {
+  const std::uint32_t t = m_bricks[brick_id(m_nb, c.i, c.j, c.k)];
+  if (t < kFirstSlot) return -1;
+  const MixedBrick& m = m_mixed[t - kFirstSlot];
+  const int w = c.k & (kB - 1);
+  const unsigned bit = static_cast<unsigned>((c.i & (kB - 1)) + kB * (c.j & (kB - 1)));
+  if (!((m.surface[w] >> bit) & 1u)) return -1;
+  const std::uint64_t below = bit == 0 ? 0 : (m.surface[w] << (64 - bit));
+  return static_cast<std::int32_t>(m.base + m.rank[w] + std::popcount(below));
+}
+
+Label VisibilityAccel::label(Coord c) const {
+  if (!m_spec.contains(c)) return Label::Empty;
+  const std::uint32_t t = m_bricks[brick_id(m_nb, c.i, c.j, c.k)];
+  if (t == kEmptyBrick) return Label::Empty;
+  if (t == kFullBrick) return Label::Inside;
+  const MixedBrick& m = m_mixed[t - kFirstSlot];
+  const int w = c.k & (kB - 1);
+  const unsigned bit = static_cast<unsigned>((c.i & (kB - 1)) + kB * (c.j & (kB - 1)));
+  if ((m.surface[w] >> bit) & 1u) return Label::Surface;
+  if ((m.inside[w] >> bit) & 1u) return Label::Inside;
+  return Label::Empty;
+}
+
+std::int32_t VisibilityAccel::point_index(Coord c) const {
+  if (!m_spec.contains(c)) return -1;
+  const std::int32_t r = rank_of(c);
+  return r < 0 ? -1 : m_perm[static_cast<std::size_t>(r)];
+}
+
+std::size_t VisibilityAccel::memory_bytes() const {
+  return m_bricks.size() * sizeof(std::uint32_t) + m_mixed.size() * sizeof(MixedBrick) +
+         m_perm.size() * sizeof(std::int32_t) + m_near.size();
+}
+
+// ---- queries --------------------------------------------------------------------------------
+
+namespace {
+
+/// Orthographic rays are translates of one another: the voxel offsets of one ray, recorded
+/// from a DiscreteRay in a grid large enough for every ray of the real grid, with, per axis,
+/// the first entry whose offset reaches each distance (for the brick jumps and the exit).
+struct StepTable {
+  struct Entry {
+    int d[3];
+    bool walk;  // false: a supercover block voxel with more of its block to come
+  };
+  std::vector<Entry> entries;
+  std::vector<std::int32_t> first[3];  // first[b][v]: first entry with |d_b| >= v
+  int sign[3] = {0, 0, 0};
+
+  StepTable(const Vec3& direction, const std::array<int, 3>& dims, const RayOptions& rays) {
+    const std::array<int, 3> big{2 * dims[0] + 1, 2 * dims[1] + 1, 2 * dims[2] + 1};
+    const Coord p0{dims[0], dims[1], dims[2]};
+    DiscreteRay ray(p0, RayTarget::along(direction), big, rays);
+    Coord q;
+    while (ray.next(q))
+      entries.push_back({{q.i - p0.i, q.j - p0.j, q.k - p0.k}, ray.at_walk_voxel()});
+    const auto size = static_cast<std::int32_t>(entries.size());
+    for (int b = 0; b < 3; ++b) {
+      first[b].assign(static_cast<std::size_t>(dims[b]) + 2, size);
+      int reached = 0;
+      for (std::int32_t e = 0; e < size; ++e) {
+        const int d = std::abs(entries[static_cast<std::size_t>(e)].d[b]);
+        if (d != 0) sign[b] = entries[static_cast<std::size_t>(e)].d[b] > 0 ? 1 : -1;
+        while (reached < d && reached + 1 < static_cast<int>(first[b].size()))
+          first[b][static_cast<std::size_t>(++reached)] = e;
+      }
+      first[b][0] = 0;
+    }
+  }
+};
+
+struct Query {
+  const Accel& accel;
+  const std::vector<Vec3>& normals;
+  const Camera& camera;
+  const VisibilityOptions& options;
+  const GridSpec& spec;
+  const std::uint32_t* table;
+  const MixedBrick* mixed;
+  const std::int32_t* perm;
+  std::array<int, 3> nb;
+  int dims[3];
+  Coord lo, hi;  // objects' bounding box
+  double eps2;
+  Criterion::Kind kind;
+  int skip;
+  RayTarget persp_target;
+  const StepTable* steps_table = nullptr;
+
+  bool in_box(Coord q) const {
+    return q.i >= lo.i && q.i <= hi.i && q.j >= lo.j && q.j <= hi.j && q.k >= lo.k && q.k <= hi.k;
+  }
+  bool in_grid(Coord q) const {
+    return static_cast<unsigned>(q.i) < static_cast<unsigned>(dims[0]) &&
+           static_cast<unsigned>(q.j) < static_cast<unsigned>(dims[1]) &&
+           static_cast<unsigned>(q.k) < static_cast<unsigned>(dims[2]);
+  }
+
+  /// The reference's decision at a non-empty voxel q (Sect. 3): true when q decides p.
+  /// `brick` is the brick's table value (full or mixed slot), label already known non-empty.
+  bool decide(Label label, const MixedBrick* m, int w, unsigned bit, Coord q, Coord p,
+              const Vec3& r, std::int32_t steps, PointVisibility& out) const {
+    if (label == Label::Inside) {
+      out = {PointState::OccludedInside, q, steps};
+      return true;
+    }
+    bool occludes = true;
+    switch (kind) {
+      case Criterion::Kind::Strict:
+      case Criterion::Kind::Skip:
+        break;
+      case Criterion::Kind::Tangent:
+        occludes = false;
+        break;
+      case Criterion::Kind::HalfSpace: {
+        const std::uint64_t below = bit == 0 ? 0 : (m->surface[w] << (64 - bit));
+        const std::int32_t n = perm[m->base + m->rank[w] + std::popcount(below)];
+        occludes = detail::halfspace_occludes(normals[static_cast<std::size_t>(n)], r, q, p, eps2);
+        break;
+      }
+    }
+    if (occludes) out = {PointState::OccludedSurface, q, steps};
+    return occludes;
+  }
+
+  /// Label of the in-grid voxel q of a non-empty brick t; sets m/w/bit for decide().
+  Label label_in(std::uint32_t t, Coord q, const MixedBrick*& m, int& w, unsigned& bit) const {
+    if (t == Accel::kFullBrick) return Label::Inside;
+    m = mixed + (t - Accel::kFirstSlot);
+    w = q.k & (kB - 1);
+    bit = static_cast<unsigned>((q.i & (kB - 1)) + kB * (q.j & (kB - 1)));
+    if ((m->surface[w] >> bit) & 1u) return Label::Surface;
+    if ((m->inside[w] >> bit) & 1u) return Label::Inside;
+    return Label::Empty;
+  }
+
+  void brick_box(Coord q, int blo[3], int bhi[3]) const {
+    for (int a = 0; a < 3; ++a) {
+      blo[a] = q[a] & ~(kB - 1);
+      bhi[a] = std::min(blo[a] + kB - 1, dims[a] - 1);
+    }
+  }
+
+  /// Orthographic 26/6/6s: walk the shared step table.
+  PointVisibility walk_table(Coord p, const Vec3& r) const {
+    const StepTable& T = *steps_table;
+    const auto* E = T.entries.data();
+    const auto size = static_cast<std::int32_t>(T.entries.size());
+    std::int32_t steps = 0;
+    PointVisibility out;
+    for (std::int32_t i = 0; i < size;) {
+      const auto& e = E[i];
+      const Coord q{p.i + e.d[0], p.j + e.d[1], p.k + e.d[2]};
+      if (!in_grid(q)) {
+        if (!e.walk) {
+          ++i;
+          continue;
+        }
+        break;
+      }
+      ++steps;
+      // Past the objects' box nothing can stop the ray. Only walk voxels are monotone along
+      // the ray; a supercover block voxel outside the box may precede one inside it.
+      if (!in_box(q)) {
+        if (e.walk) return {PointState::Visible, {-1, -1, -1}, total_listed(p)};
+        ++i;
+        continue;
+      }
+      const std::uint32_t t = table[brick_id(nb, q.i, q.j, q.k)];
+      if (t == Accel::kEmptyBrick && e.walk) {
+        // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
+        // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
+        int blo[3], bhi[3];
+        brick_box(q, blo, bhi);
+        std::int32_t j = size;
+        for (int b = 0; b < 3; ++b) {
+          if (T.sign[b] == 0) continue;
+          const int room = T.sign[b] > 0 ? bhi[b] - q[b] : q[b] - blo[b];
+          j = std::min(j, T.first[b][static_cast<std::size_t>(std::abs(e.d[b]) + room + 1)]);
+        }
+        steps += j - i - 1;
+        i = j;
+        continue;
+      }
+      ++i;
+      if (t == Accel::kEmptyBrick) continue;
+      if (kind == Criterion::Kind::Skip && steps <= skip) continue;
+      const MixedBrick* m = nullptr;
+      int w = 0;
+      unsigned bit = 0;
+      const Label label = label_in(t, q, m, w, bit);
+      if (label == Label::Empty) continue;
+      if (decide(label, m, w, bit, q, p, r, steps, out)) return out;
+    }
+    return {PointVisibility{PointState::Visible, {-1, -1, -1}, steps}};
+  }
+
+  /// Number of voxels the orthographic ray from p lists before it leaves the grid.
+  std::int32_t total_listed(Coord p) const {
+    const StepTable& T = *steps_table;
+    std::int32_t g = static_cast<std::int32_t>(T.entries.size());
+    for (int b = 0; b < 3; ++b) {
+      if (T.sign[b] == 0) continue;
+      const int room = T.sign[b] > 0 ? dims[b] - 1 - p[b] : p[b];
+      g = std::min(g, T.first[b][static_cast<std::size_t>(room + 1)]);
+    }
+    std::int32_t n = g;
+    for (std::int32_t e = g; e < static_cast<std::int32_t>(T.entries.size()); ++e) {
+      const auto& en = T.entries[static_cast<std::size_t>(e)];
+      if (en.walk) break;
+      if (in_grid({p.i + en.d[0], p.j + en.d[1], p.k + en.d[2]})) ++n;
+    }
+    return n;
+  }
+
+  /// Any camera and ray model: one DiscreteRay per point (the reference's), empty bricks
+  /// passed by DiscreteRay::skip_within where the model supports it.
+  PointVisibility walk_ray(Coord p, const Vec3& r) const {
+    RayOptions rays = options.rays;
+    const bool use_near = rays.model == RayModel::Mixed;
+    rays.near_is_dilated = true;
+    const RayTarget target = camera.is_perspective() ? persp_target : RayTarget::along(r);
+    DiscreteRay ray(p, target, accel.spec().dims, rays, use_near ? &accel.near26() : nullptr);
+    Coord q;
+    std::int32_t steps = 0;
+    PointVisibility out;
+    while (ray.next(q)) {
+      ++steps;
+      if (!in_box(q)) {
+        if (ray.at_walk_voxel())
+          return {PointState::Visible, {-1, -1, -1}, steps + ray.count_rest()};
+        continue;  // a supercover block voxel (see walk_table)
+      }
+      const std::uint32_t t = table[brick_id(nb, q.i, q.j, q.k)];
+      if (t == Accel::kEmptyBrick) {
+        int blo[3], bhi[3];
+        brick_box(q, blo, bhi);
+        steps += ray.skip_within(blo, bhi);
+        continue;
+      }
+      if (kind == Criterion::Kind::Skip && steps <= skip) continue;
+      const MixedBrick* m = nullptr;
+      int w = 0;
+      unsigned bit = 0;
+      const Label label = label_in(t, q, m, w, bit);
+      if (label == Label::Empty) continue;
+      if (decide(label, m, w, bit, q, p, r, steps, out)) return out;
+    }
+    return {PointState::Visible, {-1, -1, -1}, steps};
+  }
+};
+
+std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoints& points,
+                                 const std::vector<Vec3>& normals, const Camera& camera,
+                                 const VisibilityOptions& options) {
+  detail::check_inputs(points, normals, options);
+  if (points.size() != accel.point_count())
+    throw InvalidInput("visibility: " + std::to_string(points.size()) +
+                       " surface points, the acceleration structure was built for " +
+                       std::to_string(accel.point_count()));
+  const bool mixed = options.rays.model == RayModel::Mixed;
+  if (mixed && !accel.has_mixed_rays())
+    throw InvalidInput(
+        "visibility: mixed rays need a VisibilityAccel built with mixed_rays = true");
+  const GridSpec& spec = accel.spec();
+  Query Q{accel,
+          normals,
+          camera,
+          options,
+          spec,
+          accel.brick_table(),
+          accel.mixed_bricks(),
+          accel.perm(),
+          accel.brick_dims(),
+          {spec.dims[0], spec.dims[1], spec.dims[2]},
+          accel.box_lo(),
+          accel.box_hi(),
+          options.parallel_eps * options.parallel_eps,
+          options.criterion.kind,
+          options.criterion.skip,
+          RayTarget::toward_point(spec.index(camera.centre()))};
+  std::optional<StepTable> table;
+  if (!camera.is_perspective() && !mixed && !points.points.empty()) {
+    table.emplace(camera.to_viewer(spec.world(points.points[0])), spec.dims, options.rays);
+    Q.steps_table = &*table;
+  }
+  std::vector<PointVisibility> out(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& rg) {
+    for (std::size_t n = rg.begin(); n != rg.end(); ++n) {
+      const Coord p = points.points[n];
+      const Vec3 r = camera.to_viewer(spec.world(p));  // r̃_p, as the reference computes it
+      if (!(normals[n].dot(r) > 0.0)) {
+        out[n] = PointVisibility{};  // back facing
+        continue;
+      }
+      out[n] = Q.steps_table ? Q.walk_table(p, r) : Q.walk_ray(p, r);
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+std::vector<PointVisibility> compute_visibility(const VisibilityAccel& accel,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options) {
+  detail::check_camera_with(accel.spec(), camera, [&](Coord q) -> std::string {
+    return accel.label(q) != Label::Empty ? "an object" : std::string();
+  });
+  return run(accel, points, normals, camera, options);
+}
+
+std::vector<PointVisibility> compute_visibility(const LabelGrid2& labels,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options) {
+  detail::check_inputs(points, normals, options);
+  const VisibilityAccel accel(labels, points,
+                              {.mixed_rays = options.rays.model == RayModel::Mixed});
+  return compute_visibility(accel, points, normals, camera, options);
+}
+
+std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
+                                                const SurfacePoints& points,
+                                                const std::vector<Vec3>& normals,
+                                                const Camera& camera,
+                                                const VisibilityOptions& options) {
+  detail::check_inputs(points, normals, options);
+  detail::check_camera(scene, camera);  // names the object, as the reference does
+  const VisibilityAccel accel(scene, points, {.mixed_rays = options.rays.model == RayModel::Mixed});
+  return run(accel, points, normals, camera, options);
+}
+
+}  // namespace vox

@@ -1,0 +1,374 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The fast visibility path against the plain reference walk: identical state, blocker and
+// steps for every point over random scenes (boxes, balls, polycubes, thin slabs with holes,
+// objects on the grid border, grid sizes that are not multiples of the brick size), random
+// and degenerate views (axis-aligned and diagonal directions, integer and half-integer
+// perspective centres), every ray model, every criterion and 1 or 2 threads.
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <climits>
+#include <random>
+
+#include "vox/mesh/primitive.hpp"
+#include "vox/surface/surface.hpp"
+#include "vox/visibility/visibility.hpp"
+#include "vox/voxelize/voxelize.hpp"
+
+namespace vox {
+namespace {
+
+struct Case {
+  ClassifiedScene scene;
+  SurfacePoints points;
+  std::vector<Vec3> normals;
+};
+
+/// Objects painted into a grid in order; a later object keeps only voxels still empty, then
+/// the grid is split into 6-components so that every object is 6-connected.
+ClassifiedScene random_scene(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> dim(9, 37);
+  const std::array<int, 3> dims{dim(rng), dim(rng), dim(rng)};
+  const GridSpec spec{dims, Vec3::Zero(), 1.0};
+  Grid3<std::uint8_t> painted(spec, 0);
+  auto uni = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  auto real = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const int count = uni(1, 5);
+  for (int m = 0; m < count; ++m) {
+    const std::uint8_t id = static_cast<std::uint8_t>(m + 1);
+    auto put = [&](int i, int j, int k) {
+      const Coord c{i, j, k};
+      if (spec.contains(c) && painted.at(c) == 0) painted.at(c) = id;
+    };
+    switch (uni(0, 3)) {
+      case 0: {  // box, possibly touching or cut by the grid border
+        Coord lo{uni(-2, dims[0] - 2), uni(-2, dims[1] - 2), uni(-2, dims[2] - 2)};
+        Coord hi{lo.i + uni(0, 12), lo.j + uni(0, 12), lo.k + uni(0, 12)};
+        for (int k = lo.k; k <= hi.k; ++k)
+          for (int j = lo.j; j <= hi.j; ++j)
+            for (int i = lo.i; i <= hi.i; ++i) put(i, j, k);
+        break;
+      }
+      case 1: {  // ball
+        const Vec3 c(real(0, dims[0]), real(0, dims[1]), real(0, dims[2]));
+        const double r = real(1.5, 9);
+        for (int k = 0; k < dims[2]; ++k)
+          for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i)
+              if ((Vec3(i, j, k) - c).squaredNorm() <= r * r) put(i, j, k);
+        break;
+      }
+      case 2: {  // polycube: a random walk of small cubes
+        Coord c{uni(0, dims[0] - 1), uni(0, dims[1] - 1), uni(0, dims[2] - 1)};
+        const int cubes = uni(3, 25);
+        for (int n = 0; n < cubes; ++n) {
+          const int s = uni(1, 3);
+          for (int k = 0; k < s; ++k)
+            for (int j = 0; j < s; ++j)
+              for (int i = 0; i < s; ++i) put(c.i + i, c.j + j, c.k + k);
+          c[uni(0, 2)] += uni(0, 1) ? s : -s;
+        }
+        break;
+      }
+      default: {  // thin slab (1-2 voxels) with holes, along a random axis or a digital plane
+        const int thick = uni(1, 2);
+        const int axis = uni(0, 3);
+        const int off = uni(0, 40);
+        for (int k = 0; k < dims[2]; ++k)
+          for (int j = 0; j < dims[1]; ++j)
+            for (int i = 0; i < dims[0]; ++i) {
+              const int v = axis < 3 ? Coord{i, j, k}[axis] * 3 : i + j + k;
+              if (v < off || v >= off + (axis < 3 ? 3 * thick : thick)) continue;
+              if ((i * 7 + j * 13 + k * 5) % 11 == 0) continue;  // holes
+              put(i, j, k);
+            }
+        break;
+      }
+    }
+  }
+  Scene s;
+  s.ids = IdGrid(spec, 0);
+  ObjectId next = 1;
+  for (int m = 1; m <= count; ++m) {
+    Grid3<std::uint8_t> mask(spec, 0);
+    for (std::size_t v = 0; v < mask.size(); ++v) mask[v] = painted[v] == m;
+    const auto [comp, n] = components6(mask);
+    for (std::size_t v = 0; v < mask.size(); ++v)
+      if (comp[v]) s.ids[v] = static_cast<ObjectId>(next + comp[v] - 1);
+    next = static_cast<ObjectId>(next + n);
+  }
+  s.recount();
+  return classify(std::move(s), Border::Six);
+}
+
+Case make_case(ClassifiedScene scene, unsigned seed) {
+  Case c{std::move(scene), {}, {}};
+  c.points = surface_points(c.scene);
+  if (seed % 3 == 0) {
+    // Random unit normals: front/back facing and the half-space test in every direction.
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> g;
+    for (std::size_t n = 0; n < c.points.size(); ++n)
+      c.normals.push_back(Vec3(g(rng), g(rng), g(rng)).normalized());
+  } else {
+    c.normals = estimate_normals(c.scene, c.points, NormalSpec::parse("tw:r=2"));
+  }
+  return c;
+}
+
+LabelGrid2 pack(const ClassifiedScene& scene) {
+  LabelGrid2 l(scene.spec());
+  for (std::size_t v = 0; v < scene.labels.size(); ++v) l.set(v, scene.labels[v]);
+  return l;
+}
+
+std::vector<Camera> views(const GridSpec& spec, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<Camera> cams;
+  const Vec3 axes[] = {Vec3(0, 0, -1), Vec3(1, 0, 0), Vec3(0, -1, 0)};
+  cams.push_back(Camera::orthographic(axes[seed % 3]));
+  const Vec3 diag[] = {Vec3(1, 1, 1), Vec3(-1, 1, -1), Vec3(1, -1, 0),
+                       Vec3(0, 1, 1), Vec3(2, 1, 0),   Vec3(-1, -2, 2)};
+  cams.push_back(Camera::orthographic(diag[seed % 6]));
+  cams.push_back(Camera::orthographic(Vec3(g(rng), g(rng), g(rng))));
+  const Vec3 mid(spec.dims[0] / 2.0, spec.dims[1] / 2.0, spec.dims[2] / 2.0);
+  // Integer and half-integer centres, inside the grid (often in empty space between objects)
+  // and outside it.
+  std::uniform_int_distribution<int> half(
+      -20, 2 * std::max({spec.dims[0], spec.dims[1], spec.dims[2]}) + 20);
+  for (int n = 0; n < 3; ++n) {
+    Vec3 c(half(rng) / 2.0, half(rng) / 2.0, half(rng) / 2.0);
+    if (n == 0) c = Vec3(std::round(c.x()), std::round(c.y()), std::round(c.z()));
+    if ((c - mid).norm() < 1e-9) c.x() += 0.5;
+    cams.push_back(Camera::perspective(c, mid + Vec3(0.1, 0, 0)));
+  }
+  cams.push_back(Camera::perspective(
+      mid + 3.0 * spec.dims[2] * Vec3(g(rng), g(rng), g(rng)).normalized(), mid));
+  return cams;
+}
+
+void expect_same(const std::vector<PointVisibility>& ref, const std::vector<PointVisibility>& fast,
+                 const std::string& what, int& failures) {
+  ASSERT_EQ(ref.size(), fast.size()) << what;
+  for (std::size_t n = 0; n < ref.size() && failures < 20; ++n) {
+    if (ref[n].state == fast[n].state && ref[n].blocker == fast[n].blocker &&
+        ref[n].steps == fast[n].steps)
+      continue;
+    ++failures;
+    ADD_FAILURE() << what << " point " << n << ": reference " << to_string(ref[n].state) << " ("
+                  << ref[n].blocker.i << "," << ref[n].blocker.j << "," << ref[n].blocker.k
+                  << ") steps " << ref[n].steps << ", fast " << to_string(fast[n].state) << " ("
+                  << fast[n].blocker.i << "," << fast[n].blocker.j << "," << fast[n].blocker.k
+                  << ") steps " << fast[n].steps;
+  }
+}
+
+const char* const kRays[] = {"26", "6", "6s", "mixed", "mixed-6s"};
+const char* const kCriteria[] = {"strict", "tangent", "halfspace", "skip:2"};
+
+TEST(FastVisibility, EqualsReferenceOnRandomScenes) {
+  int failures = 0;
+  std::size_t compared = 0, decided = 0;
+  for (unsigned seed = 1; seed <= 24 && failures == 0; ++seed) {
+    const Case c = make_case(random_scene(seed), seed);
+    if (c.points.size() == 0) continue;
+    const LabelGrid2 labels = pack(c.scene);
+    const VisibilityAccel accel(labels, c.points, {.mixed_rays = true});
+    for (const Camera& cam : views(c.scene.spec(), seed)) {
+      for (const char* rays : kRays)
+        for (const char* crit : kCriteria) {
+          VisibilityOptions opt;
+          opt.rays = parse_ray_options(rays);
+          opt.criterion = Criterion::parse(crit);
+          const std::string what = "seed " + std::to_string(seed) + " " + cam.option_syntax() +
+                                   " rays " + rays + " " + crit;
+          std::vector<PointVisibility> ref;
+          try {
+            ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+          } catch (const InvalidInput&) {  // centre in an object: every path refuses it
+            EXPECT_THROW(compute_visibility(c.scene, c.points, c.normals, cam, opt), InvalidInput);
+            EXPECT_THROW(compute_visibility(accel, c.points, c.normals, cam, opt), InvalidInput);
+            continue;
+          }
+          const int threads = 1 + static_cast<int>((seed + compared) % 2);
+          tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+          expect_same(ref, compute_visibility(c.scene, c.points, c.normals, cam, opt),
+                      what + " (scene)", failures);
+          expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
+                      what + " (accel)", failures);
+          ++compared;
+          for (const auto& r : ref) decided += r.state != PointState::BackFacing;
+        }
+    }
+  }
+  EXPECT_GT(compared, 2000u);
+  EXPECT_GT(decided, 100000u);
+}
+
+TEST(FastVisibility, PackedEntryPointEqualsReference) {
+  for (unsigned seed = 40; seed < 46; ++seed) {
+    const Case c = make_case(random_scene(seed), seed);
+    if (c.points.size() == 0) continue;
+    const LabelGrid2 labels = pack(c.scene);
+    int failures = 0;
+    for (const Camera& cam : views(c.scene.spec(), seed))
+      for (const char* rays : {"26", "6", "mixed"}) {
+        VisibilityOptions opt;
+        opt.rays = parse_ray_options(rays);
+        std::vector<PointVisibility> ref;
+        try {
+          ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+        } catch (const InvalidInput&) {
+          EXPECT_THROW(compute_visibility(labels, c.points, c.normals, cam, opt), InvalidInput);
+          continue;
+        }
+        for (int threads : {1, 2}) {
+          tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+          expect_same(ref, compute_visibility(labels, c.points, c.normals, cam, opt),
+                      "seed " + std::to_string(seed) + " " + cam.option_syntax() + " " + rays,
+                      failures);
+        }
+      }
+  }
+}
+
+TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
+  for (unsigned seed = 60; seed < 66; ++seed) {
+    const Case c = make_case(random_scene(seed), seed);
+    const VisibilityAccel a(c.scene, c.points);
+    const VisibilityAccel b(pack(c.scene), c.points);
+    const GridSpec& spec = c.scene.spec();
+    Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
+    std::size_t n = 0;
+    for (int k = 0; k < spec.dims[2]; ++k)
+      for (int j = 0; j < spec.dims[1]; ++j)
+        for (int i = 0; i < spec.dims[0]; ++i) {
+          const Coord q{i, j, k};
+          const Label l = c.scene.labels.at(q);
+          ASSERT_EQ(a.label(q), l);
+          ASSERT_EQ(b.label(q), l);
+          if (l == Label::Surface) {
+            ASSERT_EQ(a.point_index(q), static_cast<std::int32_t>(n));
+            ASSERT_EQ(b.point_index(q), static_cast<std::int32_t>(n));
+            ++n;
+          } else {
+            ASSERT_EQ(a.point_index(q), -1);
+          }
+          if (l != Label::Empty)
+            for (int t = 0; t < 3; ++t)
+              lo[t] = std::min(lo[t], q[t]), hi[t] = std::max(hi[t], q[t]);
+        }
+    EXPECT_EQ(a.box_lo(), lo);
+    EXPECT_EQ(a.box_hi(), hi);
+    EXPECT_EQ(b.box_lo(), lo);
+    EXPECT_EQ(b.box_hi(), hi);
+    EXPECT_EQ(a.label({-1, 0, 0}), Label::Empty);
+  }
+}
+
+TEST(FastVisibility, AccelRefusesPointsThatAreNotTheSurface) {
+  const Case c = make_case(random_scene(7), 7);
+  ASSERT_GT(c.points.size(), 2u);
+  SurfacePoints fewer = c.points;
+  fewer.points.pop_back();
+  fewer.objects.pop_back();
+  EXPECT_THROW(VisibilityAccel(c.scene, fewer), InvalidInput);
+  SurfacePoints swapped = c.points;
+  std::swap(swapped.points[0], swapped.points[1]);
+  EXPECT_THROW(VisibilityAccel(c.scene, swapped), InvalidInput);
+  const VisibilityAccel accel(c.scene, c.points);  // without mixed rays
+  VisibilityOptions opt;
+  opt.rays = parse_ray_options("mixed");
+  EXPECT_THROW(
+      compute_visibility(accel, c.points, c.normals, Camera::orthographic(Vec3(0, 0, -1)), opt),
+      InvalidInput);
+}
+
+// DiscreteRay::skip_within consumes exactly the prefix of the ray inside the box.
+TEST(FastVisibility, SkipWithinConsumesThePrefixInsideTheBox) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> c(0, 29);
+  std::normal_distribution<double> g;
+  const std::array<int, 3> dims{30, 23, 27};
+  int skipped_total = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Coord p{c(rng) % dims[0], c(rng) % dims[1], c(rng) % dims[2]};
+    RayTarget target = trial % 2
+                           ? RayTarget::along(Vec3(g(rng), g(rng), g(rng)))
+                           : RayTarget::toward_point(Vec3(c(rng) / 2.0, c(rng) / 2.0, c(rng)));
+    if (trial % 7 == 0) target = RayTarget::along(Vec3(1, trial % 3 ? 1 : 0, -1));
+    const RayOptions opt = parse_ray_options(trial % 3 ? "6" : "26");
+    std::vector<Coord> all;
+    for (Coord q : ray_voxels(p, target, dims, opt)) all.push_back(q);
+    DiscreteRay ray(p, target, dims, opt);
+    std::vector<Coord> got;
+    Coord q;
+    std::size_t at = 0;
+    for (;;) {
+      if (at < all.size() && rng() % 3 == 0) {
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = all[at][a] - static_cast<int>(rng() % 4);
+          hi[a] = all[at][a] + static_cast<int>(rng() % 6);
+        }
+        std::size_t expect = 0;
+        while (at + expect < all.size()) {
+          const Coord v = all[at + expect];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) inside = inside && v[a] >= lo[a] && v[a] <= hi[a];
+          if (!inside) break;
+          ++expect;
+        }
+        ASSERT_EQ(ray.skip_within(lo, hi), static_cast<std::int32_t>(expect))
+            << "trial " << trial << " rays " << to_string(opt) << " at " << at << " of "
+            << all.size() << " box " << lo[0] << "," << lo[1] << "," << lo[2] << " - " << hi[0]
+            << "," << hi[1] << "," << hi[2];
+        at += expect;
+        skipped_total += static_cast<int>(expect);
+        continue;
+      }
+      if (!ray.next(q)) break;
+      ASSERT_LT(at, all.size());
+      ASSERT_EQ(q, all[at]);
+      ++at;
+    }
+    EXPECT_EQ(at, all.size());
+    DiscreteRay rest(p, target, dims, opt);
+    EXPECT_EQ(rest.count_rest(), static_cast<std::int32_t>(all.size()));
+  }
+  EXPECT_GT(skipped_total, 1000);
+}
+
+TEST(FastVisibility, TwoSpheresAt128EqualsReference) {
+  std::vector<SceneInput> in;
+  for (auto& prim : paper_two_spheres()) in.push_back({prim.name, prim});
+  FitOptions fit;
+  fit.resolution = 128;
+  const auto spec = fit_grid(bounds(in), fit);
+  Case c{classify(voxelize_scene(in, spec), Border::Six), {}, {}};
+  c.points = surface_points(c.scene);
+  c.normals = estimate_normals(c.scene, c.points, NormalSpec::parse("tw:r=2"));
+  const VisibilityAccel accel(c.scene, c.points, {.mixed_rays = true});
+  const Vec3 mid = spec.world(Vec3(spec.dims[0] / 2.0, spec.dims[1] / 2.0, spec.dims[2] / 2.0));
+  int failures = 0;
+  for (const Camera& cam :
+       {Camera::orthographic(Vec3(0, 0, -1)), Camera::orthographic(Vec3(0.25, 0.35, -1)),
+        Camera::perspective(mid + Vec3(0, 0, 2.5), mid)})
+    for (const char* rays : kRays)
+      for (const char* crit : {"halfspace", "strict", "tangent"}) {
+        VisibilityOptions opt;
+        opt.rays = parse_ray_options(rays);
+        opt.criterion = Criterion::parse(crit);
+        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+        expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
+                    cam.option_syntax() + " " + rays + " " + crit, failures);
+      }
+}
+
+}  // namespace
+}  // namespace vox
