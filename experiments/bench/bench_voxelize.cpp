@@ -112,7 +112,8 @@ const vox::TriangleMesh& torus_100k() {
 void BM_VoxelizeFastBitsTorus(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   run_bits(state, torus_100k(),
-           vox::fit_grid(vox::bounding_box(torus_100k()), {.resolution = n - 2, .padding = 1}));
+           vox::fit_grid(vox::bounding_box(torus_100k()),
+                         {.resolution = n - 2, .padding = 1, .max_voxels = std::size_t{1} << 36}));
 }
 
 void BM_VoxelizeStabbing(benchmark::State& state) {

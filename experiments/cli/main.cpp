@@ -9,6 +9,10 @@
 #include "common.hpp"
 #include "visible.hpp"
 
+namespace vox::cli {
+Runner add_scale(CLI::App& app);  // cmd_scale.cpp
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"vox — visible points of discrete surfaces (Thürmer, Pousset, Braquelaire 2000)"};
   app.require_subcommand(1);
@@ -23,6 +27,7 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_merge(app));
   reg(vox::cli::add_convert(app));
   reg(vox::cli::add_export(app));
+  reg(vox::cli::add_scale(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

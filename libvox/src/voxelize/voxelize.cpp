@@ -63,9 +63,9 @@ GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options) 
     spec.dims[a] = static_cast<int>(n);
     total *= n;
   }
-  if (total > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
-    throw InvalidInput("fit_grid: " + std::to_string(total) +
-                       " voxels in all (more than 2^31 - 1; voxel size too small?)");
+  if (total > static_cast<double>(options.max_voxels))
+    throw InvalidInput("fit_grid: " + std::to_string(total) + " voxels in all (more than " +
+                       std::to_string(options.max_voxels) + "; voxel size too small?)");
   const Vec3 centre = box.center();
   for (int a = 0; a < 3; ++a) spec.origin[a] = centre[a] - h * 0.5 * (spec.dims[a] - 1);
   return spec;

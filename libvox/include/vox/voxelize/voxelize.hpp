@@ -28,6 +28,8 @@ struct FitOptions {
   double voxel_size = 0.0;                   ///< > 0 overrides resolution
   std::optional<Eigen::AlignedBox3d> box{};  ///< replaces the bounds when set
   int padding = 1;
+  /// Largest grid accepted (dense id grids: 2^31 − 1; packed pipelines pass more, e.g. 2^36).
+  std::size_t max_voxels = 2147483647;
 };
 
 /// Grid covering `bounds` (world). Voxel centres: origin + h·(i,j,k); the bounds' centre maps
@@ -36,7 +38,8 @@ struct FitOptions {
 /// resolution N spans N voxels); every other axis gets the fewest voxels covering the bounds.
 /// The `padding` voxels on each side have their centres outside the bounds.
 /// \throws InvalidInput for empty or non-finite bounds / box, zero longest side, resolution < 1,
-/// voxel_size < 0 or non-finite, padding < 1, more than 65536 voxels on an axis or 2^31 in all.
+/// voxel_size < 0 or non-finite, padding < 1, more than 65536 voxels on an axis or more than
+/// options.max_voxels (default 2^31 − 1) in all.
 GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options = {});
 
 enum class VoxelizeMethod {
