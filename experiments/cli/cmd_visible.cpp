@@ -10,6 +10,7 @@
 
 #include "common.hpp"
 #include "visible.hpp"
+#include "vox/exact/exact.hpp"
 #include "vox/io/points.hpp"
 
 namespace vox::cli {
@@ -107,17 +108,47 @@ Runner add_visible(CLI::App& app) {
   auto view = std::make_shared<ViewArgs>();
   auto out = std::make_shared<std::string>();
   auto ascii = std::make_shared<bool>(false);
+  auto reference = std::make_shared<std::string>();
   args->add_to(*sub, false);
   view->add_to(*sub);
   sub->add_option("-o,--output", *out, "Output points (.ply)");
+  sub->add_option("--reference", *reference,
+                  "Also compute the exact reference (mesh: the source solids; cubes: the union "
+                  "of the voxel cubes) and add the PLY property 'uchar exact'")
+      ->check(CLI::IsMember({"mesh", "cubes"}));
   sub->add_flag("--ascii", *ascii, "Write ASCII PLY (default: binary little-endian)");
   return [=]() {
     LoadedScene ls = load_scene(*args);
     for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);
+    std::vector<std::uint8_t> exact;
+    if (*reference == "mesh") {
+      for (const auto& o : ls.scene.scene.objects)
+        if (!ls.geometry.has_solid(o.id))
+          throw InvalidInput(ls.description +
+                             ": the mesh reference needs the source meshes (use --reference "
+                             "cubes for a volume file)");
+      exact = MeshReference(ls.geometry).exact_visible(ls.scene, r.points, *r.camera);
+    } else if (*reference == "cubes") {
+      exact = cube_visible(ls.scene, r.points, *r.camera);
+    }
+    if (!reference->empty()) {
+      std::size_t agree = 0, ex = 0;
+      for (std::size_t n = 0; n < exact.size(); ++n) {
+        ex += exact[n] != 0;
+        agree += (exact[n] != 0) == (r.visibility[n].state == PointState::Visible);
+      }
+      std::printf("reference %s: %zu exactly visible, decision agrees on %zu of %zu points\n",
+                  reference->c_str(), ex, agree, exact.size());
+    }
     if (!out->empty()) {
-      write_points_ply(*out, to_ply(ls, r), !*ascii);
+      PointsPly ply = to_ply(ls, r);
+      if (!reference->empty()) {
+        ply.exact = std::move(exact);
+        ply.comments.push_back({"reference", *reference});
+      }
+      write_points_ply(*out, ply, !*ascii);
       std::printf("wrote %s\n", out->c_str());
     }
     return 0;

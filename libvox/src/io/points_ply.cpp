@@ -43,8 +43,10 @@ constexpr std::size_t kRecordBytes = 3 * 8 + 3 * 4 + 3 * 4 + 4 + 1 + 3 * 4 + 4;
 
 void write_points_ply(const fs::path& path, const PointsPly& d, bool binary) {
   const std::size_t n = d.points.size();
-  if (d.normals.size() != n || d.visibility.size() != n)
-    throw InvalidInput(path.string() + ": points, normals and visibility differ in length");
+  if (d.normals.size() != n || d.visibility.size() != n || d.points.objects.size() != n ||
+      (!d.exact.empty() && d.exact.size() != n))
+    throw InvalidInput(path.string() + ": points, normals, visibility and exact differ in length");
+  const bool exact = !d.exact.empty();
   std::string s;
   s.reserve(512 + n * (binary ? kRecordBytes : 120));
   s += "ply\nformat ";
@@ -59,6 +61,7 @@ void write_points_ply(const fs::path& path, const PointsPly& d, bool binary) {
   s += g.str();
   s += "element vertex " + std::to_string(n) + "\n";
   for (const auto& p : kProps) s += std::string("property ") + p.type + " " + p.name + "\n";
+  if (exact) s += "property uchar exact\n";
   s += "end_header\n";
   char line[512];
   for (std::size_t m = 0; m < n; ++m) {
@@ -76,6 +79,7 @@ void write_points_ply(const fs::path& path, const PointsPly& d, bool binary) {
       put<std::int32_t>(s, v.blocker.i), put<std::int32_t>(s, v.blocker.j),
           put<std::int32_t>(s, v.blocker.k);
       put<std::int32_t>(s, v.steps);
+      if (exact) put<std::uint8_t>(s, d.exact[m] ? 1 : 0);
     } else {
       const int len = std::snprintf(
           line, sizeof line, "%.17g %.17g %.17g %d %d %d %.9g %.9g %.9g %d %d %d %d %d %d\n", w.x(),
@@ -84,6 +88,10 @@ void write_points_ply(const fs::path& path, const PointsPly& d, bool binary) {
           static_cast<double>(static_cast<float>(nn.z())), int(d.points.objects[m]), int(v.state),
           v.blocker.i, v.blocker.j, v.blocker.k, int(v.steps));
       s.append(line, static_cast<std::size_t>(len));
+      if (exact) {
+        s.back() = ' ';
+        s += d.exact[m] ? "1\n" : "0\n";
+      }
     }
   }
   write_file_atomic(path, s);
@@ -100,6 +108,7 @@ PointsPly read_points_ply(const fs::path& path) {
   std::string line;
   bool binary = false;
   std::size_t n = 0, prop = 0;
+  bool has_exact = false, has_element = false;
   PointsPly out;
   while (std::getline(hdr, line)) {
     std::istringstream ls(line);
@@ -114,12 +123,21 @@ PointsPly read_points_ply(const fs::path& path) {
         throw fail("unsupported PLY format '" + f + "'");
     } else if (w == "element") {
       std::string e;
-      ls >> e >> n;
-      if (e != "vertex" || !ls) throw fail("expected 'element vertex N'");
+      long long count = -1;
+      ls >> e >> count;
+      if (e != "vertex" || !ls || count < 0 || has_element)
+        throw fail("expected one 'element vertex N'");
+      n = static_cast<std::size_t>(count);
+      has_element = true;
     } else if (w == "property") {
       std::string t, name;
       ls >> t >> name;
-      if (prop >= std::size(kProps) || t != kProps[prop].type || name != kProps[prop].name)
+      if (prop == std::size(kProps) && t == "uchar" && name == "exact" && !has_exact) {
+        has_exact = true;  // optional last property
+        continue;
+      }
+      if (prop >= std::size(kProps) || has_exact || t != kProps[prop].type ||
+          name != kProps[prop].name)
         throw fail("property '" + t + " " + name + "' does not match the libvox points schema");
       ++prop;
     } else if (w == "comment") {
@@ -143,17 +161,22 @@ PointsPly read_points_ply(const fs::path& path) {
   if (prop != std::size(kProps)) throw fail("missing properties of the libvox points schema");
   const char* p = data.data() + end + 11;
   const char* e = data.data() + data.size();
+  const std::size_t record = kRecordBytes + (has_exact ? 1 : 0);
+  // Bound n by the bytes present before allocating (an ASCII record has 15+ numbers).
+  const std::size_t avail = static_cast<std::size_t>(e - p);
+  if (binary ? n > avail / record : n > avail / 30 + 1)
+    throw fail("truncated vertex data: the header declares " + std::to_string(n) + " points");
+  if (binary && avail != n * record)
+    throw fail(std::to_string(avail - n * record) + " unexpected bytes after the vertex data");
+  if (has_exact) out.exact.resize(n);
   out.points.points.resize(n);
   out.points.objects.resize(n);
   out.normals.resize(n);
   out.visibility.resize(n);
-  if (binary) {
-    if (static_cast<std::size_t>(e - p) < n * kRecordBytes) throw fail("truncated vertex data");
-  }
   std::istringstream body(binary ? std::string() : std::string(p, e));
   for (std::size_t m = 0; m < n; ++m) {
     double x, y, z;
-    int i, j, k, obj, st, bi, bj, bk, steps;
+    int i, j, k, obj, st, bi, bj, bk, steps, ex = 0;
     float nx, ny, nz;
     if (binary) {
       x = get<double>(p), y = get<double>(p), z = get<double>(p);
@@ -163,11 +186,16 @@ PointsPly read_points_ply(const fs::path& path) {
       st = get<std::uint8_t>(p);
       bi = get<std::int32_t>(p), bj = get<std::int32_t>(p), bk = get<std::int32_t>(p);
       steps = get<std::int32_t>(p);
+      if (has_exact) ex = get<std::uint8_t>(p);
     } else {
       body >> x >> y >> z >> i >> j >> k >> nx >> ny >> nz >> obj >> st >> bi >> bj >> bk >> steps;
+      if (has_exact) body >> ex;
       if (!body) throw fail("truncated or malformed vertex " + std::to_string(m));
     }
     if (st < 0 || st > 3) throw fail("bad state " + std::to_string(st));
+    if (ex < 0 || ex > 1) throw fail("bad exact flag " + std::to_string(ex));
+    if (obj < 0 || obj > 65535) throw fail("bad object id " + std::to_string(obj));
+    if (has_exact) out.exact[m] = static_cast<std::uint8_t>(ex);
     out.points.points[m] = {i, j, k};
     out.points.objects[m] = static_cast<ObjectId>(obj);
     out.normals[m] = Vec3(nx, ny, nz);

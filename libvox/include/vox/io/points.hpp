@@ -12,9 +12,12 @@
 ///                     point, 3 visible
 ///   int bi bj bk      blocker voxel, −1 −1 −1 when none
 ///   int steps         ray voxels examined
+///   uchar exact       optional, last: 1 if the point is visible in the exact reference
+///                     (`vox visible --reference mesh|cubes`)
 /// plus header comments `comment vox <key> <value>` recording the camera, criterion, rays,
 /// normals estimator and grid (dims, origin, voxel size).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -31,6 +34,9 @@ struct PointsPly {
   SurfacePoints points;
   std::vector<Vec3> normals;
   std::vector<PointVisibility> visibility;
+  /// Optional exact-reference flag per point (1: visible in the exact reference). Empty: the
+  /// property is not written (the default `vox visible` output is unchanged).
+  std::vector<std::uint8_t> exact;
   std::vector<std::pair<std::string, std::string>> comments;  ///< written as "comment vox k v"
 };
 

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// End-to-end: `vox convert` between every volume format, every command reading every format,
+// `vox export` meshes, `vox visible --reference` adding the exact flag, and bad volumes
+// giving one line and exit code 1.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "vox/io/points.hpp"
+#include "vox/io/volume.hpp"
+#include "vox/mesh/mesh.hpp"
+
+namespace vox {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOut {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class ConvertCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("vox_convert_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  RunOut vox(const std::string& args) {
+    const fs::path o = dir / "stdout", e = dir / "stderr";
+    const std::string cmd =
+        std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
+    RunOut r;
+    const int raw = std::system(cmd.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(o);
+    r.err = slurp(e);
+    return r;
+  }
+  std::string p(const std::string& name) const { return (dir / name).string(); }
+  fs::path dir;
+};
+
+/// PLY text without the "comment vox scene" line (it names the input file).
+std::string without_scene_comment(const std::string& ply) {
+  const std::size_t a = ply.find("comment vox scene ");
+  if (a == std::string::npos) return ply;
+  return ply.substr(0, a) + ply.substr(ply.find('\n', a) + 1);
+}
+
+TEST_F(ConvertCli, ChainThroughEveryFormatGivesTheSameVol) {
+  ASSERT_EQ(vox("voxelize paper:two-cuboids --res 14 -o " + p("a.vol")).status, 0);
+  const char* chain[] = {"a.vol", "b.nrrd", "c.vti", "d.raw", "e.vol"};
+  for (int n = 1; n < 5; ++n) {
+    const RunOut r =
+        vox("convert " + p(chain[n - 1]) + " " + p(chain[n]) + (n == 1 ? " --compress" : ""));
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(slurp(p("e.vol")), slurp(p("a.vol")));
+  const RunOut b = vox("convert " + p("a.vol") + " " + p("f.binvox"));
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_NE(b.out.find("padded"), std::string::npos) << b.out;  // the cuboids' grid is not a cube
+}
+
+TEST_F(ConvertCli, EveryCommandReadsEveryFormatAlike) {
+  ASSERT_EQ(vox("voxelize paper:two-spheres --res 16 -o " + p("s.vol")).status, 0);
+  for (const char* f : {"s.nrrd", "s.vti", "s.raw"})
+    ASSERT_EQ(vox("convert " + p("s.vol") + " " + p(f)).status, 0);
+  const std::string view = " --persp 0.5,0.5,3 --ascii -o ";
+  ASSERT_EQ(vox("visible " + p("s.vol") + view + p("ref.ply")).status, 0);
+  const std::string ref = without_scene_comment(slurp(p("ref.ply")));
+  for (const char* f : {"s.nrrd", "s.vti", "s.raw"}) {
+    SCOPED_TRACE(f);
+    const RunOut r = vox("visible " + p(f) + view + p("x.ply"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(without_scene_comment(slurp(p("x.ply"))), ref);
+    const RunOut c = vox(std::string("check ") + p(f));
+    EXPECT_EQ(c.status, 0) << c.err;
+  }
+  // A volume under a foreign extension is recognised by its magic.
+  fs::copy_file(p("s.nrrd"), p("s.data"));
+  EXPECT_EQ(vox("check " + p("s.data")).status, 0);
+}
+
+TEST_F(ConvertCli, BadVolumesGiveOneLineAndNoOutput) {
+  ASSERT_EQ(vox("voxelize paper:two-cuboids --res 10 -o " + p("a.vol")).status, 0);
+  ASSERT_EQ(vox("convert " + p("a.vol") + " " + p("a.nrrd")).status, 0);
+  const std::string full = slurp(p("a.nrrd"));
+  std::ofstream(p("cut.nrrd"), std::ios::binary) << full.substr(0, full.size() - 10);
+  const RunOut r = vox("convert " + p("cut.nrrd") + " " + p("out.vti"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("vox: error: " + p("cut.nrrd") + ": truncated", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(p("out.vti")));
+  const RunOut u = vox("convert " + p("a.vol") + " " + p("out.xyz"));
+  EXPECT_EQ(u.status, 1);
+  EXPECT_NE(u.err.find("unknown volume extension"), std::string::npos) << u.err;
+}
+
+TEST_F(ConvertCli, ExportWritesClosedColouredMeshes) {
+  ASSERT_EQ(vox("voxelize paper:two-spheres --res 14 -o " + p("s.vol")).status, 0);
+  const RunOut r =
+      vox("export " + p("s.vol") + " -o " + p("m.ply") + " --color state --ortho 0,0,-1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string ply = slurp(p("m.ply"));
+  EXPECT_NE(ply.find("property uchar red"), std::string::npos);
+  const TriangleMesh t = read_mesh(p("m.ply"));
+  const MeshReport rep = validate(t);
+  EXPECT_TRUE(rep.is_closed() && rep.is_oriented()) << rep.defects();
+  EXPECT_GT(rep.signed_volume, 0);
+  ASSERT_EQ(vox("export " + p("s.vol") + " -o " + p("m.obj") + " --color object").status, 0);
+  EXPECT_NE(slurp(p("m.obj")).find("mtllib m.mtl"), std::string::npos);
+  EXPECT_NE(slurp(p("m.mtl")).find("newmtl"), std::string::npos);
+  EXPECT_EQ(read_mesh(p("m.obj")).num_faces(), t.num_faces());
+  // state colouring needs a camera
+  EXPECT_EQ(vox("export " + p("s.vol") + " -o " + p("n.off") + " --color state").status, 1);
+}
+
+TEST_F(ConvertCli, VisibleReferenceAddsTheExactFlagOnlyWhenAsked) {
+  const std::string base = "visible paper:two-spheres --res 16 --ortho 0.3,0.2,-1 -o ";
+  ASSERT_EQ(vox(base + p("plain.ply")).status, 0);
+  EXPECT_EQ(slurp(p("plain.ply")).find("exact"), std::string::npos);
+  EXPECT_TRUE(read_points_ply(p("plain.ply")).exact.empty());
+  for (const char* ref : {"mesh", "cubes"}) {
+    SCOPED_TRACE(ref);
+    const RunOut r = vox(base + p("ref.ply") + " --reference " + ref);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const PointsPly a = read_points_ply(p("plain.ply")), b = read_points_ply(p("ref.ply"));
+    ASSERT_EQ(b.exact.size(), b.points.size());
+    EXPECT_EQ(a.points.points, b.points.points);
+    std::size_t visible_exact = 0;
+    for (auto e : b.exact) visible_exact += e;
+    EXPECT_GT(visible_exact, 0u);
+    EXPECT_LT(visible_exact, b.exact.size());
+  }
+}
+
+}  // namespace
+}  // namespace vox
