@@ -1,14 +1,24 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Visibility of the paper's two-sphere scene (Fig. 6): halfspace criterion, 6- and 26-rays,
-// orthographic and perspective, at 256^3 and 512^3. Scene set-up (rasterization,
-// classification, normals) is done once per resolution and not timed in the visibility
-// benchmarks; BM_NormalsTwoSpheres times the tw estimator on the same scene.
+// Visibility of the paper's two-sphere scene (Fig. 6) at 512^3 (and 256^3): halfspace
+// criterion, 6- and 26-rays, orthographic (0,0,−1) and perspective. Three ways to decide the
+// same points, in one run so that ratios are meaningful on a noisy machine:
+//  - BM_VisFast:      the fast path on a prebuilt VisibilityAccel, all threads (2 cores);
+//  - BM_VisReference: the plain walk (compute_visibility_reference), one thread;
+//  - BM_VisExactMesh: exact mesh visibility (MeshReference, CGAL AABB), all threads.
+// BM_VisFast's counter eff_steps_per_s is the number of voxels the plain reference walks (the
+// steps of every ray, identical in both paths) divided by the fast path's time.
+// BM_VisAccelBuild times the structure's construction (once per scene, not per view), and
+// BM_VisibilityHalfspace compute_visibility(ClassifiedScene) (build + query) as callers see it.
+// Scene set-up (rasterization, classification, normals, mesh reference) is done once per
+// resolution and not timed.
 
 #include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
 
 #include <map>
 #include <memory>
 
+#include "vox/exact/exact.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
@@ -20,6 +30,9 @@ struct Prepared {
   vox::ClassifiedScene scene;
   vox::SurfacePoints points;
   std::vector<vox::Vec3> normals;
+  vox::SceneGeometry geometry;
+  std::unique_ptr<vox::VisibilityAccel> accel;
+  std::unique_ptr<vox::MeshReference> mesh;
 };
 
 const Prepared& two_spheres(int res) {
@@ -32,40 +45,143 @@ const Prepared& two_spheres(int res) {
     vox::FitOptions fit;
     fit.resolution = res;
     const auto spec = vox::fit_grid(vox::bounds(in), fit);
-    p->scene = vox::classify(vox::voxelize_scene(in, spec), vox::Border::Six);
+    vox::VoxelizeReport rep;
+    p->scene = vox::classify(vox::voxelize_scene(in, spec, {}, &rep), vox::Border::Six);
     p->points = vox::surface_points(p->scene);
     p->normals = vox::estimate_normals(p->scene, p->points, vox::NormalSpec::parse("tw:r=2"));
+    p->geometry = vox::SceneGeometry::from(in, rep);
+    p->accel = std::make_unique<vox::VisibilityAccel>(p->scene, p->points);
   }
   return *p;
 }
 
-// Args: resolution, rays (6 or 26), perspective (0/1).
-void BM_VisibilityHalfspace(benchmark::State& state) {
-  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+const vox::MeshReference& mesh_of(int res) {
+  const auto& p = two_spheres(res);
+  auto& m = const_cast<Prepared&>(p).mesh;
+  if (!m) m = std::make_unique<vox::MeshReference>(p.geometry);
+  return *m;
+}
+
+vox::Camera camera(const Prepared& p, bool persp) {
+  const auto& spec = p.scene.spec();
+  const vox::Vec3 mid =
+      spec.world(vox::Vec3(spec.dims[0] / 2.0, spec.dims[1] / 2.0, spec.dims[2] / 2.0));
+  return persp ? vox::Camera::perspective(mid + vox::Vec3(0, 0, 2.5), mid)
+               : vox::Camera::orthographic(vox::Vec3(0, 0, -1));
+}
+
+vox::VisibilityOptions halfspace(int rays) {
   vox::VisibilityOptions opt;
   opt.criterion = vox::Criterion::parse("halfspace");
-  opt.rays = vox::parse_ray_options(state.range(1) == 6 ? "6" : "26");
-  const auto& spec = p.scene.spec();
-  const vox::Vec3 mid = spec.world(
-      vox::Vec3(spec.dims[0] / 2.0, spec.dims[1] / 2.0, spec.dims[2] / 2.0));
-  const vox::Camera cam =
-      state.range(2) ? vox::Camera::perspective(mid + vox::Vec3(0, 0, 2.5), mid)
-                     : vox::Camera::orthographic(vox::Vec3(0, 0, -1));
+  opt.rays = vox::parse_ray_options(rays == 6 ? "6" : "26");
+  return opt;
+}
+
+std::string label(int rays, bool persp) {
+  return std::string(rays == 6 ? "6-rays " : "26-rays ") + (persp ? "perspective" : "orthographic");
+}
+
+void count(benchmark::State& state, const std::vector<vox::PointVisibility>& res,
+           const Prepared& p) {
   std::size_t rays = 0, steps = 0;
+  for (const auto& r : res) {
+    rays += r.state != vox::PointState::BackFacing;
+    steps += static_cast<std::size_t>(r.steps);
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["rays_per_s"] = benchmark::Counter(it * double(rays), benchmark::Counter::kIsRate);
+  // The reference walks exactly these steps (the paths agree on steps, tested).
+  state.counters["eff_steps_per_s"] =
+      benchmark::Counter(it * double(steps), benchmark::Counter::kIsRate);
+  state.counters["steps_per_ray"] = double(steps) / double(std::max<std::size_t>(rays, 1));
+  state.counters["points"] = double(p.points.size());
+}
+
+// Args: resolution, rays (6 or 26), perspective (0/1).
+void BM_VisFast(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  const auto opt = halfspace(static_cast<int>(state.range(1)));
+  const auto cam = camera(p, state.range(2) != 0);
+  std::vector<vox::PointVisibility> res;
   for (auto _ : state) {
-    auto res = vox::compute_visibility(p.scene, p.points, p.normals, cam, opt);
-    for (const auto& r : res) {
-      rays += r.state != vox::PointState::BackFacing;
-      steps += static_cast<std::size_t>(r.steps);
-    }
+    res = vox::compute_visibility(*p.accel, p.points, p.normals, cam, opt);
     benchmark::DoNotOptimize(res.data());
   }
-  state.counters["rays_per_s"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);
-  state.counters["steps_per_s"] = benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
-  state.counters["points"] = double(p.points.size());
-  state.SetLabel(std::string(state.range(1) == 6 ? "6-rays " : "26-rays ") +
-                 (state.range(2) ? "perspective" : "orthographic"));
+  count(state, res, p);
+  state.SetLabel(label(static_cast<int>(state.range(1)), state.range(2) != 0) + ", 2 threads");
 }
+
+void BM_VisReference(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  const auto opt = halfspace(static_cast<int>(state.range(1)));
+  const auto cam = camera(p, state.range(2) != 0);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  std::vector<vox::PointVisibility> res;
+  for (auto _ : state) {
+    res = vox::compute_visibility_reference(p.scene, p.points, p.normals, cam, opt);
+    benchmark::DoNotOptimize(res.data());
+  }
+  count(state, res, p);
+  state.SetLabel(label(static_cast<int>(state.range(1)), state.range(2) != 0) + ", 1 thread");
+}
+
+// Args: resolution, perspective (0/1). Exact visibility of the same surface points.
+void BM_VisExactMesh(benchmark::State& state) {
+  const int res = static_cast<int>(state.range(0));
+  const auto& p = two_spheres(res);
+  const auto& mesh = mesh_of(res);
+  const auto cam = camera(p, state.range(1) != 0);
+  for (auto _ : state) {
+    auto v = mesh.exact_visible(p.scene, p.points, cam);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.counters["points_per_s"] = benchmark::Counter(
+      double(state.iterations()) * double(p.points.size()), benchmark::Counter::kIsRate);
+  state.SetLabel(std::string(state.range(1) ? "perspective" : "orthographic") + ", 2 threads");
+}
+
+void BM_VisAccelBuild(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    vox::VisibilityAccel a(p.scene, p.points);
+    bytes = a.memory_bytes();
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["bytes"] = double(bytes);
+  state.counters["bytes_per_point"] = double(bytes) / double(p.points.size());
+}
+
+void BM_VisibilityHalfspace(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  const auto opt = halfspace(static_cast<int>(state.range(1)));
+  const auto cam = camera(p, state.range(2) != 0);
+  std::vector<vox::PointVisibility> res;
+  for (auto _ : state) {
+    res = vox::compute_visibility(p.scene, p.points, p.normals, cam, opt);
+    benchmark::DoNotOptimize(res.data());
+  }
+  count(state, res, p);
+  state.SetLabel(label(static_cast<int>(state.range(1)), state.range(2) != 0) +
+                 ", with accel build");
+}
+
+BENCHMARK(BM_VisFast)
+    ->ArgsProduct({{512}, {6, 26}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.5);
+BENCHMARK(BM_VisReference)
+    ->ArgsProduct({{512}, {6, 26}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+BENCHMARK(BM_VisExactMesh)
+    ->ArgsProduct({{512}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
+BENCHMARK(BM_VisAccelBuild)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 BENCHMARK(BM_VisibilityHalfspace)
     ->ArgsProduct({{256, 512}, {6, 26}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
@@ -81,6 +197,11 @@ void BM_NormalsTwoSpheres(benchmark::State& state) {
   }
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * p.points.size()));
 }
-BENCHMARK(BM_NormalsTwoSpheres)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_NormalsTwoSpheres)
+    ->Arg(256)
+    ->Arg(512)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace

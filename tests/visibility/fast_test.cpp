@@ -268,6 +268,22 @@ TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
     EXPECT_EQ(b.box_lo(), lo);
     EXPECT_EQ(b.box_hi(), hi);
     EXPECT_EQ(a.label({-1, 0, 0}), Label::Empty);
+    // empty_radius: brute-force Chebyshev distance over the bricks.
+    const auto nb = a.brick_dims();
+    auto idx = [&](int x, int y, int z) { return x + nb[0] * (y + nb[1] * z); };
+    for (int z = 0; z < nb[2]; ++z)
+      for (int y = 0; y < nb[1]; ++y)
+        for (int x = 0; x < nb[0]; ++x) {
+          int best = VisibilityAccel::kMaxRadius + 1;
+          for (int z2 = 0; z2 < nb[2]; ++z2)
+            for (int y2 = 0; y2 < nb[1]; ++y2)
+              for (int x2 = 0; x2 < nb[0]; ++x2)
+                if (a.brick_table()[idx(x2, y2, z2)] != VisibilityAccel::kEmptyBrick)
+                  best = std::min(best,
+                                  std::max({std::abs(x - x2), std::abs(y - y2), std::abs(z - z2)}));
+          ASSERT_EQ(int(a.empty_radius()[idx(x, y, z)]), best) << x << "," << y << "," << z;
+          ASSERT_EQ(b.empty_radius()[idx(x, y, z)], a.empty_radius()[idx(x, y, z)]);
+        }
   }
 }
 
@@ -314,7 +330,7 @@ TEST(FastVisibility, SkipWithinConsumesThePrefixInsideTheBox) {
         int lo[3], hi[3];
         for (int a = 0; a < 3; ++a) {
           lo[a] = all[at][a] - static_cast<int>(rng() % 4);
-          hi[a] = all[at][a] + static_cast<int>(rng() % 6);
+          hi[a] = all[at][a] + static_cast<int>(rng() % (trial % 4 < 2 ? 6 : 25));
         }
         std::size_t expect = 0;
         while (at + expect < all.size()) {

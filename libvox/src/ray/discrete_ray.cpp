@@ -492,6 +492,7 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
   if (m_mode == Mode::Line26) {
     // The voxel of the next slice, computed as next26 does, committed only if it is inside.
     const int a = m_a, b0 = m_b[0], b1 = m_b[1];
+    bool jumped = false;
     for (;;) {
       if (m_t == m_t_last) {
         // next26 would now append the voxel containing the target, if it differs.
@@ -523,6 +524,31 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
       m_r[0] = r0 - (f0 ? m_two_a : Wide(0));
       m_r[1] = r1 - (f1 ? m_two_a : Wide(0));
       ++n;
+      if (jumped || m_two_a >= (Wide(1) << 91)) continue;  // (products below stay < 2^123)
+      // The slice just committed lies in the box; the following ones stay in it (and in the
+      // grid) while no axis runs out of room. The next26 recurrence in closed form: with
+      // r ∈ [−2A, 0), k more slices step a minor axis ⌊(r + k·w + 2A)/(2A)⌋ times, so at most
+      // room_b steps allow k ≤ ⌊(2A·room_b − r − 1)/w⌋.
+      jumped = true;
+      auto room = [&](int b) -> Wide {
+        const int top = std::min(hi[b], m_dims[b] - 1), bottom = std::max(lo[b], 0);
+        return m_s[b] > 0 ? Wide(top - m_v[b]) : Wide(m_v[b] - bottom);
+      };
+      // Four 128-bit divisions: worth it only for long runs (not for one 8^3 brick).
+      if (room(a) < 24) continue;
+      Wide k = std::min<Wide>(room(a), m_t_last == INT_MAX ? Wide(INT_MAX) : Wide(m_t_last - m_t));
+      for (int i = 0; i < 2; ++i)
+        if (m_w[i] != 0) k = std::min(k, (m_two_a * room(m_b[i]) - m_r[i] - 1) / m_w[i]);
+      if (k <= 0) continue;
+      m_t += static_cast<int>(k);
+      m_v[a] += m_s[a] * static_cast<int>(k);
+      for (int i = 0; i < 2; ++i) {
+        const Wide acc = m_r[i] + k * m_w[i];
+        const Wide fires = (acc + m_two_a) / m_two_a;
+        m_v[m_b[i]] += m_s[m_b[i]] * static_cast<int>(fires);
+        m_r[i] = acc - fires * m_two_a;
+      }
+      n += static_cast<std::int32_t>(k);
     }
   }
   return n;

@@ -151,6 +151,40 @@ static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<in
   if (lo.i > hi.i) lo = {0, 0, 0}, hi = {-1, -1, -1};  // no object voxel
 }
 
+/// Chebyshev distance (in bricks, capped at cap) to the nearest non-empty brick, by three
+/// separable 1D passes: d(b) = min over s of max(|dx|, |dy|, |dz|).
+static std::vector<std::uint8_t> brick_distance(const std::vector<std::uint32_t>& table,
+                                                const std::array<int, 3>& nb, int cap) {
+  const std::size_t total = table.size();
+  std::vector<std::uint8_t> d(total), e(total);
+  const std::ptrdiff_t stride[3] = {1, nb[0], static_cast<std::ptrdiff_t>(nb[0]) * nb[1]};
+  for (std::size_t b = 0; b < total; ++b)
+    d[b] = table[b] == VisibilityAccel::kEmptyBrick ? static_cast<std::uint8_t>(cap) : 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int len = nb[axis];
+    const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+    tbb::parallel_for(0, nb[o2], [&](int c2) {
+      for (int c1 = 0; c1 < nb[o1]; ++c1) {
+        const std::ptrdiff_t base = c1 * stride[o1] + c2 * stride[o2];
+        for (int x = 0; x < len; ++x) {
+          int best = d[static_cast<std::size_t>(base + x * stride[axis])];
+          for (int t = 1; t < best; ++t) {
+            int v = cap;
+            if (x - t >= 0)
+              v = std::min<int>(v, d[static_cast<std::size_t>(base + (x - t) * stride[axis])]);
+            if (x + t < len)
+              v = std::min<int>(v, d[static_cast<std::size_t>(base + (x + t) * stride[axis])]);
+            best = std::min(best, std::max(t, v));
+          }
+          e[static_cast<std::size_t>(base + x * stride[axis])] = static_cast<std::uint8_t>(best);
+        }
+      }
+    });
+    std::swap(d, e);
+  }
+  return d;
+}
+
 void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occ,
                                    const VisibilityAccelOptions& options) {
   std::size_t surfaces = 0;
@@ -160,6 +194,7 @@ void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std:
     throw InvalidInput("visibility: " + std::to_string(points.size()) +
                        " surface points given, the labels have " + std::to_string(surfaces) +
                        " surface voxels");
+  m_radius = brick_distance(m_bricks, m_nb, kMaxRadius + 1);
   m_perm.assign(surfaces, -1);
   std::size_t prev = 0;
   for (std::size_t n = 0; n < points.size(); ++n) {
@@ -242,7 +277,7 @@ std::int32_t VisibilityAccel::point_index(Coord c) const {
 }
 
 std::size_t VisibilityAccel::memory_bytes() const {
-  return m_bricks.size() * sizeof(std::uint32_t) + m_mixed.size() * sizeof(MixedBrick) +
+  return m_bricks.size() * (sizeof(std::uint32_t) + 1) + m_mixed.size() * sizeof(MixedBrick) +
          m_perm.size() * sizeof(std::int32_t) + m_near.size();
 }
 
@@ -293,6 +328,7 @@ struct Query {
   const std::uint32_t* table;
   const MixedBrick* mixed;
   const std::int32_t* perm;
+  const std::uint8_t* radius;
   std::array<int, 3> nb;
   int dims[3];
   Coord lo, hi;  // objects' bounding box
@@ -349,10 +385,13 @@ struct Query {
     return Label::Empty;
   }
 
-  void brick_box(Coord q, int blo[3], int bhi[3]) const {
+  /// The cube of empty bricks around q's empty brick (empty_radius), clipped to the grid.
+  void brick_box(Coord q, std::size_t id, int blo[3], int bhi[3]) const {
+    const int r = radius[id] - 1;
     for (int a = 0; a < 3; ++a) {
-      blo[a] = q[a] & ~(kB - 1);
-      bhi[a] = std::min(blo[a] + kB - 1, dims[a] - 1);
+      const int b = q[a] >> kBits;
+      blo[a] = std::max(b - r, 0) * kB;
+      bhi[a] = std::min((b + r) * kB + kB - 1, dims[a] - 1);
     }
   }
 
@@ -381,12 +420,13 @@ struct Query {
         ++i;
         continue;
       }
-      const std::uint32_t t = table[brick_id(nb, q.i, q.j, q.k)];
+      const std::size_t id = brick_id(nb, q.i, q.j, q.k);
+      const std::uint32_t t = table[id];
       if (t == Accel::kEmptyBrick && e.walk) {
         // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
         // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
         int blo[3], bhi[3];
-        brick_box(q, blo, bhi);
+        brick_box(q, id, blo, bhi);
         std::int32_t j = size;
         for (int b = 0; b < 3; ++b) {
           if (T.sign[b] == 0) continue;
@@ -446,10 +486,11 @@ struct Query {
           return {PointState::Visible, {-1, -1, -1}, steps + ray.count_rest()};
         continue;  // a supercover block voxel (see walk_table)
       }
-      const std::uint32_t t = table[brick_id(nb, q.i, q.j, q.k)];
+      const std::size_t id = brick_id(nb, q.i, q.j, q.k);
+      const std::uint32_t t = table[id];
       if (t == Accel::kEmptyBrick) {
         int blo[3], bhi[3];
-        brick_box(q, blo, bhi);
+        brick_box(q, id, blo, bhi);
         steps += ray.skip_within(blo, bhi);
         continue;
       }
@@ -486,6 +527,7 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
           accel.brick_table(),
           accel.mixed_bricks(),
           accel.perm(),
+          accel.empty_radius(),
           accel.brick_dims(),
           {spec.dims[0], spec.dims[1], spec.dims[2]},
           accel.box_lo(),

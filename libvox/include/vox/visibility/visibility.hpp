@@ -86,6 +86,8 @@ struct VisibilityAccelOptions {
 /// surface voxel met by a ray is one brick lookup, one popcount and one array read. Plus the
 /// bounding box of all object voxels. Memory: 4 bytes per brick (0.06 bit per voxel) + ~150
 /// bytes per mixed brick + 4 bytes per surface point (+ 1 byte per voxel with mixed_rays).
+/// A Chebyshev distance field over the bricks (1 byte per brick) lets a ray pass a whole cube
+/// of empty bricks at once.
 /// Immutable after construction; thread-safe.
 class VisibilityAccel {
  public:
@@ -124,6 +126,10 @@ class VisibilityAccel {
   const std::int32_t* perm() const { return m_perm.data(); }
   const std::array<int, 3>& brick_dims() const { return m_nb; }
   const Grid3<std::uint8_t>& near26() const { return m_near; }
+  /// Per brick: 0 for a non-empty brick, else d = min(Chebyshev distance in bricks to the
+  /// nearest non-empty brick, kMaxRadius + 1): every brick within d − 1 of it is empty.
+  const std::uint8_t* empty_radius() const { return m_radius.data(); }
+  static constexpr int kMaxRadius = 7;
 
  private:
   void build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occupancy,
@@ -133,7 +139,8 @@ class VisibilityAccel {
   std::array<int, 3> m_nb{0, 0, 0};
   std::vector<std::uint32_t> m_bricks;  ///< kEmptyBrick, kFullBrick or kFirstSlot + slot
   std::vector<MixedBrick> m_mixed;
-  std::vector<std::int32_t> m_perm;  ///< brick-order number -> index in points
+  std::vector<std::int32_t> m_perm;    ///< brick-order number -> index in points
+  std::vector<std::uint8_t> m_radius;  ///< empty_radius()
   Coord m_lo{0, 0, 0}, m_hi{-1, -1, -1};
   Grid3<std::uint8_t> m_near;  ///< dilate26(objects), only with mixed_rays
 };
