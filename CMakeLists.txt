@@ -15,6 +15,14 @@ endif()
 option(VOX_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOX_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(VOX_WERROR "Treat warnings as errors" OFF)
+option(VOX_BUILD_FUZZ "Build the libFuzzer targets (clang only; see fuzz/ and ./vox fuzz)" OFF)
+if(VOX_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VOX_BUILD_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  string(APPEND CMAKE_CXX_FLAGS " -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined")
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+endif()
 
 # Sanitizer build type: cmake -DCMAKE_BUILD_TYPE=Sanitize
 set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
@@ -41,6 +49,9 @@ endfunction()
 
 add_subdirectory(libvox)
 add_subdirectory(experiments)
+if(VOX_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(VOX_BUILD_TESTS)
   enable_testing()

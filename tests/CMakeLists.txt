@@ -20,8 +20,12 @@ foreach(dir ${VOX_TEST_DIRS})
       if(dir STREQUAL "cli" OR dir STREQUAL "harness")
         add_dependencies(test_${dir} vox)  # end-to-end tests run the program
       endif()
-      if(dir STREQUAL "harness")
-        target_link_libraries(test_${dir} PRIVATE vox_harness)
+      if(dir STREQUAL "harness" OR dir STREQUAL "fuzz")
+        target_link_libraries(test_${dir} PRIVATE vox_harness)  # fuzz: the config loader
+      endif()
+      if(dir STREQUAL "conjecture")
+        target_link_libraries(test_${dir} PRIVATE vox_conjecture)
+        add_dependencies(test_${dir} vox)  # the witness test runs `vox visible`
       endif()
       vox_warnings(test_${dir})
       gtest_discover_tests(test_${dir} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

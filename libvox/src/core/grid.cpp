@@ -38,7 +38,9 @@ void Scene::recount() {
   for (ObjectId v : ids.data())
     if (v) ++counts[v];
   for (auto& o : objects) o.voxels = 0;
-  for (auto [id, n] : counts) {
+  for (const auto& entry : counts) {
+    const ObjectId id = entry.first;  // a named variable: clang 14 cannot capture bindings
+    const std::size_t n = entry.second;
     auto it = std::find_if(objects.begin(), objects.end(), [&](auto& o) { return o.id == id; });
     if (it == objects.end()) {
       objects.push_back({id, "object " + std::to_string(id), n});
