@@ -56,11 +56,19 @@ target_include_directories(vox_harness
 target_link_libraries(vox_harness PUBLIC vox::vox PRIVATE yaml-cpp)
 vox_warnings(vox_harness)
 
+# --- the conjecture study (shape families, classes, shrinker, sweep): docs/conjecture.md ----
+file(GLOB VOX_CONJECTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/conjecture/*.cpp)
+add_library(vox_conjecture STATIC ${VOX_CONJECTURE_SOURCES})
+target_include_directories(vox_conjecture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(vox_conjecture PUBLIC VOX_CONJECTURE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(vox_conjecture PUBLIC vox::vox vox_harness PRIVATE yaml-cpp)
+vox_warnings(vox_conjecture)
+
 # --- the program ----------------------------------------------------------------------------
 file(GLOB VOX_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(vox ${VOX_CLI_SOURCES})
 target_include_directories(vox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vox PRIVATE vox::vox vox_harness CLI11::CLI11 fmt::fmt yaml-cpp)
+target_link_libraries(vox PRIVATE vox::vox vox_harness vox_conjecture CLI11::CLI11 fmt::fmt yaml-cpp)
 vox_warnings(vox)
 
 if(VOX_BUILD_BENCH)

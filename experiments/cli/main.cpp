@@ -10,6 +10,10 @@
 #include "visible.hpp"
 
 namespace vox::cli {
+Runner add_conjecture(CLI::App& app);  // cmd_conjecture.cpp
+}
+
+namespace vox::cli {
 Runner add_scale(CLI::App& app);  // cmd_scale.cpp
 }
 
@@ -28,6 +32,7 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_convert(app));
   reg(vox::cli::add_export(app));
   reg(vox::cli::add_scale(app));
+  reg(vox::cli::add_conjecture(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `vox conjecture [CONFIG]`: the conjecture study (docs/conjecture.md) as a resumable,
+// shardable sweep; witnesses get rays6.ply / rays26.ply through the `vox visible` code path
+// (load_scene + compute_view + to_ply), so the files are byte-identical to what
+// `vox visible scene.vol CAMERA ...` writes inside the witness folder.
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "conjecture/sweep.hpp"
+#include "visible.hpp"
+#include "vox/io/points.hpp"
+
+namespace vox::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ConjArgs {
+  std::string config, out, shard;
+  std::vector<std::string> merge;
+  bool force = false, quiet = false;
+};
+
+void parse_shard_arg(const std::string& s, int& i, int& n) {
+  const auto slash = s.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument(s);
+    std::size_t a = 0, b = 0;
+    i = std::stoi(s.substr(0, slash), &a);
+    n = std::stoi(s.substr(slash + 1), &b);
+    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument(s);
+  } catch (const std::logic_error&) {
+    throw InvalidInput("--shard: expected I/N (e.g. 0/4), got '" + s + "'");
+  }
+  if (n < 1 || i < 0 || i >= n) throw InvalidInput("--shard: expected 0 <= I < N, got '" + s + "'");
+}
+
+fs::path find_config(const std::string& arg) {
+  const std::string rel = "experiments/configs/conjecture/";
+  if (arg.empty() || arg.find('/') == std::string::npos) {
+    const std::string name = (arg.empty() ? std::string("canonical") : arg);
+    if (fs::is_regular_file(arg) && !arg.empty()) return arg;
+    for (const fs::path& base : {fs::current_path(), fs::path(VOX_CONJECTURE_SOURCE_DIR)}) {
+      const fs::path p = base / rel / (name + ".yaml");
+      if (fs::is_regular_file(p)) return p;
+    }
+    throw IoError("conjecture config '" + name + "' not found (looked for " + rel + name +
+                  ".yaml here and in the source tree)");
+  }
+  return arg;
+}
+
+/// rays6.ply and rays26.ply of a witness, as `vox visible` writes them when run in its folder.
+void write_witness_rays(const conjecture::WitnessFiles& w, const conjecture::StudyConfig& cfg) {
+  SceneArgs sa;
+  sa.sources = {(w.dir / "scene.vol").string()};
+  LoadedScene ls = load_scene(sa);
+  ls.description = "scene.vol";  // the argument `vox visible` gets inside the folder
+  const auto sp = w.camera.find(' ');
+  ViewArgs v;
+  (w.camera.substr(0, sp) == "--ortho" ? v.ortho : v.persp) = w.camera.substr(sp + 1);
+  v.criterion = cfg.criterion.name();
+  v.normals = cfg.normals.name();
+  for (const char* rays : {"6", "26"}) {
+    v.rays = rays;
+    const ViewResult r = compute_view(ls, v);
+    const std::int32_t idx = [&] {
+      for (std::size_t n = 0; n < r.points.size(); ++n)
+        if (r.points.points[n] == w.point) return static_cast<std::int32_t>(n);
+      return std::int32_t{-1};
+    }();
+    const PointState want = std::string(rays) == "6" ? w.state6 : w.state26;
+    if (idx < 0 || r.visibility[static_cast<std::size_t>(idx)].state != want)
+      throw InvalidInput(w.dir.string() +
+                         ": `vox visible` decides the witness point differently "
+                         "from the study (a bug)");
+    write_points_ply(w.dir / (std::string("rays") + rays + ".ply"), to_ply(ls, r), true);
+  }
+}
+
+}  // namespace
+
+Runner add_conjecture(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "conjecture",
+      "Conjecture study: 6- vs 26-ray visibility on shape families, per surface class, with "
+      "shrunk counterexamples (docs/conjecture.md)");
+  auto a = std::make_shared<ConjArgs>();
+  sub->add_option("config", a->config,
+                  "Study config (YAML with 'kind: conjecture'), or a name in "
+                  "experiments/configs/conjecture/ (default: canonical)");
+  sub->add_option("--out", a->out,
+                  "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/)");
+  sub->add_option("--shard", a->shard, "Run only the shapes with index % N == I");
+  sub->add_option("--merge", a->merge,
+                  "Join these shard folders into --out (default results/<name>/) instead of "
+                  "running")
+      ->expected(1, -1);
+  sub->add_flag("--force", a->force, "Recompute shapes that are already finished");
+  sub->add_flag("--quiet", a->quiet, "No progress line");
+  return [=]() {
+    const fs::path path = find_config(a->config);
+    const conjecture::StudyConfig cfg = conjecture::load_study_config(path);
+    for (const auto& n : cfg.notes) std::printf("note: %s\n", n.c_str());
+    if (!a->merge.empty()) {
+      const fs::path out = a->out.empty() ? fs::path("results") / cfg.name : fs::path(a->out);
+      std::vector<fs::path> dirs(a->merge.begin(), a->merge.end());
+      conjecture::merge_study(cfg, out, dirs);
+      std::printf("merged %zu shard folders -> %s\n", dirs.size(), out.string().c_str());
+      return 0;
+    }
+    int si = 0, sn = 1;
+    if (!a->shard.empty()) parse_shard_arg(a->shard, si, sn);
+    conjecture::StudyOptions opt;
+    const std::string shard_dir =
+        sn > 1 ? "shard-" + std::to_string(si) + "-of-" + std::to_string(sn) : "";
+    opt.out = a->out.empty() ? fs::path("results") / cfg.name / shard_dir : fs::path(a->out);
+    opt.shard_index = si;
+    opt.shard_count = sn;
+    opt.force = a->force;
+    opt.progress = !a->quiet;
+    opt.witness_hook = [cfg](const conjecture::WitnessFiles& w) { write_witness_rays(w, cfg); };
+    const conjecture::StudyReport rep = conjecture::run_study(cfg, opt);
+    for (const auto& n : rep.notes)
+      if (std::find(cfg.notes.begin(), cfg.notes.end(), n) == cfg.notes.end())
+        std::printf("note: %s\n", n.c_str());
+    std::printf(
+        "%s: %zu shapes (%zu computed, %zu already finished), %zu cases, %zu witnesses in "
+        "%.1f s%s -> %s\n",
+        cfg.name.c_str(), rep.shapes, rep.computed, rep.skipped, rep.cases, rep.witnesses,
+        rep.seconds, rep.stopped_by_time ? " (stopped by the time budget; re-run to resume)" : "",
+        opt.out.string().c_str());
+    return 0;
+  };
+}
+
+}  // namespace vox::cli

@@ -1,0 +1,417 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "study.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "shapes.hpp"
+#include "vox/core/error.hpp"
+#include "vox/ray/discrete_ray.hpp"
+#include "vox/render/image.hpp"
+
+namespace vox::conjecture {
+
+// --- classes --------------------------------------------------------------------------------
+
+Topology topology(const ClassifiedScene& scene, ObjectId object) {
+  const std::vector<CheckResult> checks = check_object(scene, object, {.max_examples = 0});
+  auto find = [&](const std::string& name) -> const CheckResult& {
+    for (const auto& c : checks)
+      if (c.name == name) return c;
+    throw InvalidInput("topology: check '" + name + "' not reported by check_object");
+  };
+  Topology t;
+  t.o6_connected = find("o6_connected").pass;
+  t.s6_touches_inside = find("s6_touches_inside").pass;
+  t.s26_touches_inside = find("s26_touches_inside").pass;
+  t.separating6 = find("separating(6)").pass;
+  t.separating26 = find("separating(26)").pass;
+  const CheckResult& m26 = find("mr(26,6)");
+  const CheckResult& m6 = find("mr(6,26)");
+  t.mr26_6 = m26.fraction;
+  t.mr6_26 = m6.fraction;
+  t.critical_O = find("well_composed(O)").failed;
+  t.critical_I = find("well_composed(I)").failed;
+  t.tunnels26 = find("tunnels26").failed;
+  for (std::size_t v = 0; v < scene.labels.size(); ++v) {
+    if (scene.scene.ids[v] != object) continue;
+    if (scene.labels[v] == Label::Surface)
+      ++t.surface;
+    else if (scene.labels[v] == Label::Inside)
+      ++t.inside;
+  }
+  // mr fractions are exact ratios of counts: "all points pass" is failed == 0.
+  if (m26.failed == 0) t.mr26_6 = 1.0;
+  if (m6.failed == 0) t.mr6_26 = 1.0;
+  return t;
+}
+
+std::string surface_class(const Topology& t) {
+  if (t.tunnels26 > 0) return "thin";
+  const bool dt626 = t.o6_connected && t.separating26 && t.mr6_26 == 1.0;
+  const bool dt266 = t.o6_connected && t.separating6 && t.mr26_6 == 1.0;
+  if ((dt626 || dt266) && t.well_composed()) return "dt-wc";
+  if (dt626) return "dt(6,26)";
+  if (dt266) return "dt(26,6)";
+  if (t.o6_connected && (t.separating6 || t.separating26)) return "closed";
+  return "open";
+}
+
+bool is_claimed(const std::string& c) {
+  return c == "dt-wc" || c == "dt(6,26)" || c == "dt(26,6)";
+}
+
+const std::vector<std::string>& class_names() {
+  static const std::vector<std::string> n = {"dt-wc",  "dt(6,26)", "dt(26,6)",
+                                             "closed", "open",     "thin"};
+  return n;
+}
+
+std::vector<std::pair<std::string, std::string>> check_list(const Topology& t) {
+  auto pf = [](bool b) { return std::string(b ? "pass" : "fail"); };
+  auto fr = [](double f) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", f);
+    return std::string(b);
+  };
+  return {{"o6_connected", pf(t.o6_connected)},
+          {"s6_touches_inside", pf(t.s6_touches_inside)},
+          {"s26_touches_inside", pf(t.s26_touches_inside)},
+          {"separating(6)", pf(t.separating6)},
+          {"separating(26)", pf(t.separating26)},
+          {"mr(26,6)", fr(t.mr26_6)},
+          {"mr(6,26)", fr(t.mr6_26)},
+          {"well_composed(O)", std::to_string(t.critical_O) + " critical"},
+          {"well_composed(I)", std::to_string(t.critical_I) + " critical"},
+          {"tunnels26", std::to_string(t.tunnels26)}};
+}
+
+// --- one view -------------------------------------------------------------------------------
+
+const char* to_string(Kind k) {
+  switch (k) {
+    case Kind::None:
+      return "none";
+    case Kind::LeakInside:
+      return "leak_inside";
+    case Kind::LeakSurface:
+      return "leak_surface";
+    case Kind::Blocked26:
+      return "blocked26";
+  }
+  return "?";
+}
+
+Kind disagreement(PointState s6, PointState s26) {
+  if (s26 == PointState::Visible && s6 == PointState::OccludedInside) return Kind::LeakInside;
+  if (s26 == PointState::Visible && s6 == PointState::OccludedSurface) return Kind::LeakSurface;
+  if (s6 == PointState::Visible &&
+      (s26 == PointState::OccludedInside || s26 == PointState::OccludedSurface))
+    return Kind::Blocked26;
+  return Kind::None;
+}
+
+ViewRuns run_view(const ClassifiedScene& scene, const SurfacePoints& points,
+                  const std::vector<Vec3>& normals, const Camera& camera,
+                  const Criterion& criterion) {
+  VisibilityOptions o;
+  o.criterion = criterion;
+  ViewRuns r;
+  o.rays.model = RayModel::Six;
+  r.six = compute_visibility(scene, points, normals, camera, o);
+  o.rays.model = RayModel::TwentySix;
+  r.twentysix = compute_visibility(scene, points, normals, camera, o);
+  return r;
+}
+
+// --- shrinking ------------------------------------------------------------------------------
+
+namespace {
+
+struct PointRuns {
+  PointVisibility six, twentysix;
+};
+
+/// Classify and decide p with both ray models; nullopt when p is not a surface point.
+std::optional<PointRuns> decide(const ClassifiedScene& cs, Coord p, const Camera& camera,
+                                const ShrinkOptions& options) {
+  if (!cs.spec().contains(p) || cs.labels.at(p) != Label::Surface) return std::nullopt;
+  const SurfacePoints pts = surface_points(cs);
+  const std::vector<Vec3> normals = estimate_normals(cs, pts, options.normals);
+  const VisibilityIndex index(cs, pts, false);
+  const std::int32_t i = index.find(cs.spec().linear(p));
+  if (i < 0) return std::nullopt;
+  VisibilityOptions o;
+  o.criterion = options.criterion;
+  PointRuns r;
+  o.rays.model = RayModel::Six;
+  r.six = point_visibility(cs, static_cast<std::size_t>(i), pts, normals, index, camera, o);
+  o.rays.model = RayModel::TwentySix;
+  r.twentysix = point_visibility(cs, static_cast<std::size_t>(i), pts, normals, index, camera, o);
+  return r;
+}
+
+Coord bbox_lo(const Scene& s) {
+  Coord lo{s.spec().dims[0], s.spec().dims[1], s.spec().dims[2]};
+  for (std::size_t v = 0; v < s.ids.size(); ++v)
+    if (s.ids[v]) {
+      const Coord c = s.spec().coord(v);
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]);
+    }
+  return lo;
+}
+Coord bbox_hi(const Scene& s) {
+  Coord hi{-1, -1, -1};
+  for (std::size_t v = 0; v < s.ids.size(); ++v)
+    if (s.ids[v]) {
+      const Coord c = s.spec().coord(v);
+      for (int a = 0; a < 3; ++a) hi[a] = std::max(hi[a], c[a]);
+    }
+  return hi;
+}
+
+}  // namespace
+
+bool holds(const Witness& w, const Camera& camera, const ShrinkOptions& options) {
+  if (!w.scene.spec().contains(w.point) || w.scene.ids.at(w.point) == 0) return false;
+  const ClassifiedScene cs = classify(w.scene, Border::Six);
+  const auto r = decide(cs, w.point, camera, options);
+  if (!r || disagreement(r->six.state, r->twentysix.state) != w.kind) return false;
+  return surface_class(topology(cs)) == w.surface_class;
+}
+
+Scene crop(const Scene& scene, Coord lo, Coord hi, std::optional<Coord> keep) {
+  const GridSpec& s = scene.spec();
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(lo[a], 0);
+    hi[a] = std::min(hi[a], s.dims[a] - 1);
+    if (hi[a] < lo[a]) throw InvalidInput("crop: empty box");
+  }
+  GridSpec g;
+  g.h = s.h;
+  for (int a = 0; a < 3; ++a) g.dims[a] = hi[a] - lo[a] + 3;
+  g.origin = s.world(Coord{lo.i - 1, lo.j - 1, lo.k - 1});
+  Grid3<std::uint8_t> mask(g, 0);
+  for (int k = lo.k; k <= hi.k; ++k)
+    for (int j = lo.j; j <= hi.j; ++j)
+      for (int i = lo.i; i <= hi.i; ++i)
+        if (scene.ids.at({i, j, k})) mask.at({i - lo.i + 1, j - lo.j + 1, k - lo.k + 1}) = 1;
+  std::optional<Coord> seed;
+  if (keep) seed = Coord{keep->i - lo.i + 1, keep->j - lo.j + 1, keep->k - lo.k + 1};
+  return single_object(mask, seed);
+}
+
+std::vector<Coord> ray_until(const GridSpec& spec, Coord p, const Camera& camera, RayModel model,
+                             Coord blocker) {
+  const RayTarget target = camera.is_perspective()
+                               ? RayTarget::toward_point(spec.index(camera.centre()))
+                               : RayTarget::along(camera.to_viewer(spec.world(p)));
+  RayOptions o;
+  o.model = model;
+  std::vector<Coord> out;
+  for (Coord q : ray_voxels(p, target, spec.dims, o)) {
+    out.push_back(q);
+    if (q == blocker) break;
+  }
+  return out;
+}
+
+Witness shrink(const Witness& w0, const Camera& camera, const ShrinkOptions& options,
+               ShrinkReport* report) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  ShrinkReport rep;
+  rep.voxels_before = w0.scene.objects.empty() ? 0 : w0.scene.objects[0].voxels;
+  Witness w = w0;
+
+  // 1. Crop to the point, its two rays up to their decisions, and a margin.
+  {
+    const ClassifiedScene cs = classify(w.scene, Border::Six);
+    const auto r = decide(cs, w.point, camera, options);
+    if (!r) throw InvalidInput("shrink: the point is not a surface point");
+    std::vector<Coord> box = ray_until(cs.spec(), w.point, camera, RayModel::Six, r->six.blocker);
+    const auto b26 =
+        ray_until(cs.spec(), w.point, camera, RayModel::TwentySix, r->twentysix.blocker);
+    box.insert(box.end(), b26.begin(), b26.end());
+    box.push_back(w.point);
+    Coord lo = w.point, hi = w.point;
+    for (const Coord& c : box)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+    // A visible ray runs to the grid's end: clip the box to the object's bounding box.
+    const Coord olo = bbox_lo(w.scene), ohi = bbox_hi(w.scene);
+    for (int a = 0; a < 3; ++a) lo[a] = std::max(lo[a], olo[a]), hi[a] = std::min(hi[a], ohi[a]);
+    for (int m : {1, 2, 3, 4, 6}) {
+      Witness t = w;
+      const Coord l{lo.i - m, lo.j - m, lo.k - m}, h{hi.i + m, hi.j + m, hi.k + m};
+      t.scene = crop(w.scene, l, h, w.point);
+      const Coord lc{std::max(l.i, 0), std::max(l.j, 0), std::max(l.k, 0)};
+      t.point = Coord{w.point.i - lc.i + 1, w.point.j - lc.j + 1, w.point.k - lc.k + 1};
+      ++rep.trials;
+      if (holds(t, camera, options)) {
+        w = std::move(t);
+        rep.cropped = true;
+        break;
+      }
+    }
+    if (!rep.cropped) {  // same object on its bounding box
+      Witness t = w;
+      t.scene = crop(w.scene, olo, ohi, w.point);
+      t.point = Coord{w.point.i - olo.i + 1, w.point.j - olo.j + 1, w.point.k - olo.k + 1};
+      w = std::move(t);
+    }
+  }
+
+  // 2. Greedy removal, far voxels first, in halving chunks (delta debugging).
+  auto candidates = [&](const Scene& s) {
+    std::vector<std::pair<long, std::size_t>> c;
+    for (std::size_t v = 0; v < s.ids.size(); ++v) {
+      if (!s.ids[v]) continue;
+      const Coord q = s.spec().coord(v);
+      if (q == w.point) continue;
+      const Coord d = q - w.point;
+      c.push_back({-(static_cast<long>(d.i) * d.i + static_cast<long>(d.j) * d.j +
+                     static_cast<long>(d.k) * d.k),
+                   v});
+    }
+    std::sort(c.begin(), c.end());
+    std::vector<std::size_t> out;
+    for (const auto& [d, v] : c) out.push_back(v);
+    return out;
+  };
+  std::vector<std::size_t> cand = candidates(w.scene);
+  std::size_t chunk = std::max<std::size_t>(1, cand.size() / 4);
+  bool out_of_budget = false;
+  for (;;) {
+    bool removed = false;
+    for (std::size_t start = 0; start < cand.size(); start += chunk) {
+      if (elapsed() > options.seconds || rep.trials >= options.max_trials) {
+        out_of_budget = true;
+        break;
+      }
+      Grid3<std::uint8_t> mask(w.scene.spec(), 0);
+      for (std::size_t v = 0; v < mask.size(); ++v) mask[v] = w.scene.ids[v] != 0;
+      bool any = false;
+      for (std::size_t n = start; n < std::min(cand.size(), start + chunk); ++n)
+        if (mask[cand[n]]) mask[cand[n]] = 0, any = true;
+      if (!any) continue;
+      Witness t = w;
+      t.scene = single_object(mask, w.point);
+      ++rep.trials;
+      if (holds(t, camera, options)) {
+        w = std::move(t);
+        removed = true;
+      }
+    }
+    if (out_of_budget) break;
+    cand = candidates(w.scene);
+    if (chunk == 1 && !removed) {
+      rep.complete = true;
+      break;
+    }
+    if (chunk > 1) chunk = std::max<std::size_t>(1, chunk / 2);
+    if (cand.empty()) {
+      rep.complete = true;
+      break;
+    }
+  }
+
+  // 3. Final grid: the object's bounding box grown by one.
+  const Coord lo = bbox_lo(w.scene), hi = bbox_hi(w.scene);
+  Witness t = w;
+  t.scene = crop(w.scene, lo, hi, w.point);
+  t.point = Coord{w.point.i - lo.i + 1, w.point.j - lo.j + 1, w.point.k - lo.k + 1};
+  rep.voxels_after = t.scene.objects.empty() ? 0 : t.scene.objects[0].voxels;
+  if (report) *report = rep;
+  return t;
+}
+
+// --- picture --------------------------------------------------------------------------------
+
+void write_ray_png(const std::filesystem::path& path, const ClassifiedScene& cs, Coord p,
+                   const std::vector<Coord>& ray6, const std::vector<Coord>& ray26,
+                   const std::string& title) {
+  const GridSpec& s = cs.spec();
+  const int S = std::clamp(360 / std::max({s.dims[0], s.dims[1], s.dims[2]}), 4, 16);
+  std::vector<RgbImage> panels;
+  std::vector<std::string> captions;
+  const char* names[3] = {"x", "y", "z"};
+  for (int depth = 2; depth >= 0; --depth) {
+    const int ua = depth == 0 ? 1 : 0, va = depth == 2 ? 1 : 2;
+    const int W = s.dims[ua], H = s.dims[va];
+    RgbImage im(W * S, H * S, {255, 255, 255});
+    auto cell = [&](int u, int v, int x0, int y0, int x1, int y1, Rgb c) {
+      const int px = u * S, py = (H - 1 - v) * S;
+      for (int y = py + y0; y < py + y1; ++y)
+        for (int x = px + x0; x < px + x1; ++x) im.set(x, y, c);
+    };
+    for (int v = 0; v < H; ++v)
+      for (int u = 0; u < W; ++u) {
+        bool surf = false, ins = false;
+        for (int d = 0; d < s.dims[depth]; ++d) {
+          Coord c;
+          c[ua] = u, c[va] = v, c[depth] = d;
+          const Label l = cs.labels.at(c);
+          surf |= l == Label::Surface;
+          ins |= l == Label::Inside;
+        }
+        const Rgb col = ins ? Rgb{110, 110, 110} : surf ? Rgb{200, 200, 200} : Rgb{255, 255, 255};
+        cell(u, v, 0, 0, S, S, col);
+        cell(u, v, 0, 0, S, 1, {235, 235, 235});
+        cell(u, v, 0, 0, 1, S, {235, 235, 235});
+      }
+    const int in = std::max(1, S / 5);
+    for (const Coord& c : ray6) cell(c[ua], c[va], in, in, S / 2, S - in, {40, 80, 230});
+    for (const Coord& c : ray26) cell(c[ua], c[va], S / 2, in, S - in, S - in, {230, 40, 40});
+    cell(p[ua], p[va], in, in, S - in, S - in, {30, 170, 60});
+    auto outline = [&](const std::vector<Coord>& ray) {
+      if (ray.empty()) return;
+      const Coord b = ray.back();
+      cell(b[ua], b[va], 0, 0, S, 1, {0, 0, 0});
+      cell(b[ua], b[va], 0, S - 1, S, S, {0, 0, 0});
+      cell(b[ua], b[va], 0, 0, 1, S, {0, 0, 0});
+      cell(b[ua], b[va], S - 1, 0, S, S, {0, 0, 0});
+    };
+    outline(ray6);
+    outline(ray26);
+    panels.push_back(std::move(im));
+    captions.push_back(std::string(names[ua]) + " right, " + names[va] + " up (along " +
+                       names[depth] + ")");
+  }
+  const RgbImage body = compose_panels(panels, captions, 3, title);
+  const std::string legend =
+      "p green, 6-ray blue (left half), 26-ray red (right half), last "
+      "voxel of each ray outlined";
+  RgbImage im(std::max(body.width, text_width(legend) + 8), body.height + 14, {255, 255, 255});
+  for (int y = 0; y < body.height; ++y)
+    for (int x = 0; x < body.width; ++x) im.set(x, y, body.at(x, y));
+  draw_text(im, 4, body.height + 3, legend, {0, 0, 0});
+  write_png(path, im);
+}
+
+// --- symmetries -----------------------------------------------------------------------------
+
+Scene transform(const Scene& scene, const std::array<int, 3>& perm,
+                const std::array<bool, 3>& flip) {
+  const GridSpec& s = scene.spec();
+  GridSpec g = s;
+  for (int a = 0; a < 3; ++a) g.dims[a] = s.dims[perm[a]];
+  Scene out;
+  out.ids = IdGrid(g, 0);
+  for (std::size_t v = 0; v < scene.ids.size(); ++v) {
+    if (!scene.ids[v]) continue;
+    const Coord c = s.coord(v);
+    Coord d;
+    for (int a = 0; a < 3; ++a) {
+      const int x = c[perm[a]];
+      d[a] = flip[a] ? s.dims[perm[a]] - 1 - x : x;
+    }
+    out.ids.at(d) = scene.ids[v];
+  }
+  out.objects = scene.objects;
+  out.recount();
+  return out;
+}
+
+}  // namespace vox::conjecture

@@ -1,0 +1,727 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+#include "../harness/run_info.hpp"
+#include "../harness/text_util.hpp"
+#include "vox/core/error.hpp"
+#include "vox/core/file.hpp"
+#include "vox/exact/exact.hpp"
+#include "vox/io/volume.hpp"
+
+// The harness's CSV table (experiments/harness/runner.hpp) is reused for every file written.
+#include "../harness/runner.hpp"
+
+namespace vox::conjecture {
+
+namespace fs = std::filesystem;
+using cli::json_str;
+using cli::Stopwatch;
+using harness::Table;
+
+// --- config ---------------------------------------------------------------------------------
+
+namespace {
+
+struct Ctx {
+  std::string file;
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& what) const {
+    const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
+    throw InvalidInput(file + ":" + std::to_string(line) + ": " + key + ": " + what);
+  }
+  template <class T>
+  T get(const YAML::Node& n, const std::string& key) const {
+    try {
+      return n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(n, key,
+           "bad value '" + (n.IsScalar() ? n.Scalar() : std::string("(not a scalar)")) + "'");
+    }
+  }
+  void keys(const YAML::Node& map, const std::string& where, std::set<std::string> allowed) const {
+    if (!map.IsMap()) fail(map, where, "expected a mapping");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) fail(kv.first, where.empty() ? k : where + "." + k, "unknown key");
+    }
+  }
+  std::vector<int> ints(const YAML::Node& n, const std::string& key, int lo, int hi) const {
+    if (!n.IsSequence() || n.size() == 0) fail(n, key, "expected a non-empty list of integers");
+    std::vector<int> v;
+    for (const auto& x : n) {
+      const int r = get<int>(x, key);
+      if (r < lo || r > hi)
+        fail(x, key,
+             std::to_string(r) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                 "]");
+      v.push_back(r);
+    }
+    return v;
+  }
+};
+
+fs::path resolve(const std::string& p, const fs::path& base) {
+  if (p.rfind("repo:", 0) == 0) return fs::path(VOX_CONJECTURE_SOURCE_DIR) / p.substr(5);
+  const fs::path q(p);
+  return q.is_absolute() ? q : base / q;
+}
+
+bool is_mesh_file(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl";
+}
+
+}  // namespace
+
+StudyConfig parse_study_config(const std::string& text, const std::string& filename,
+                               const fs::path& base_dir) {
+  const Ctx c{filename};
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InvalidInput(filename + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root.IsMap()) throw InvalidInput(filename + ": expected a YAML mapping");
+  c.keys(root, "",
+         {"kind", "name", "description", "seed", "resolutions", "views", "persp_distance",
+          "normals", "criterion", "budget", "mesh_reference", "witnesses", "families"});
+  StudyConfig cfg;
+  cfg.source = filename;
+  cfg.text = text;
+  if (!root["kind"] || c.get<std::string>(root["kind"], "kind") != "conjecture")
+    c.fail(root["kind"] ? root["kind"] : root, "kind", "expected 'kind: conjecture'");
+  if (root["name"]) cfg.name = c.get<std::string>(root["name"], "name");
+  if (cfg.name.empty() || cfg.name.find('/') != std::string::npos)
+    c.fail(root["name"], "name", "expected a non-empty name without '/'");
+  if (root["description"]) cfg.description = c.get<std::string>(root["description"], "description");
+  if (root["seed"]) cfg.seed = c.get<std::uint64_t>(root["seed"], "seed");
+  if (root["resolutions"]) cfg.resolutions = c.ints(root["resolutions"], "resolutions", 8, 128);
+  if (const auto v = root["views"]) {
+    c.keys(v, "views", {"ortho", "persp"});
+    if (v["ortho"]) cfg.ortho_views = c.get<int>(v["ortho"], "views.ortho");
+    if (v["persp"]) cfg.persp_views = c.get<int>(v["persp"], "views.persp");
+    if (cfg.ortho_views < 0 || cfg.persp_views < 0 || cfg.ortho_views + cfg.persp_views < 1 ||
+        cfg.ortho_views + cfg.persp_views > 1000)
+      c.fail(v, "views", "expected 0..1000 views of each kind, at least one in all");
+  }
+  if (const auto d = root["persp_distance"]) {
+    const auto v = d.IsSequence() && d.size() == 2
+                       ? std::vector<double>{c.get<double>(d[0], "persp_distance"),
+                                             c.get<double>(d[1], "persp_distance")}
+                       : std::vector<double>{};
+    if (v.size() != 2 || !(v[0] >= 1.0) || !(v[1] >= v[0]) || !std::isfinite(v[1]))
+      c.fail(d, "persp_distance", "expected [MIN, MAX] with 1 <= MIN <= MAX (world units)");
+    cfg.persp_min = v[0], cfg.persp_max = v[1];
+  }
+  try {
+    if (root["normals"])
+      cfg.normals = NormalSpec::parse(c.get<std::string>(root["normals"], "normals"));
+    if (root["criterion"])
+      cfg.criterion = Criterion::parse(c.get<std::string>(root["criterion"], "criterion"));
+  } catch (const InvalidInput& e) {
+    c.fail(root["normals"] ? root["normals"] : root["criterion"], "normals/criterion", e.what());
+  }
+  if (cfg.normals.kind == NormalSpec::Kind::True)
+    c.fail(root["normals"], "normals",
+           "'true' needs the source solid, which a witness volume does not have; use tw, zh, pca "
+           "or cd");
+  if (const auto b = root["budget"]) {
+    c.keys(b, "budget", {"cases", "seconds"});
+    if (b["cases"]) cfg.budget_cases = c.get<std::size_t>(b["cases"], "budget.cases");
+    if (b["seconds"]) cfg.budget_seconds = c.get<double>(b["seconds"], "budget.seconds");
+    if (!(cfg.budget_seconds >= 0)) c.fail(b["seconds"], "budget.seconds", "expected >= 0");
+  }
+  if (const auto m = root["mesh_reference"]) {
+    c.keys(m, "mesh_reference", {"enabled", "detail"});
+    if (m["enabled"]) cfg.mesh_reference = c.get<bool>(m["enabled"], "mesh_reference.enabled");
+    if (m["detail"]) cfg.mesh_detail = c.get<int>(m["detail"], "mesh_reference.detail");
+    if (cfg.mesh_detail < 1 || cfg.mesh_detail > 7)
+      c.fail(m["detail"], "mesh_reference.detail", "expected 1..7");
+  }
+  if (const auto w = root["witnesses"]) {
+    c.keys(w, "witnesses", {"per_shape", "shrink_seconds", "max_trials", "classes"});
+    if (w["max_trials"]) cfg.shrink_trials = c.get<int>(w["max_trials"], "witnesses.max_trials");
+    if (w["classes"]) {
+      const std::string v = c.get<std::string>(w["classes"], "witnesses.classes");
+      if (v != "claimed" && v != "all")
+        c.fail(w["classes"], "witnesses.classes", "expected 'claimed' or 'all'");
+      cfg.witnesses_all_classes = v == "all";
+    }
+    if (w["per_shape"]) cfg.witnesses_per_shape = c.get<int>(w["per_shape"], "witnesses.per_shape");
+    if (w["shrink_seconds"])
+      cfg.shrink_seconds = c.get<double>(w["shrink_seconds"], "witnesses.shrink_seconds");
+    if (cfg.witnesses_per_shape < 0 || !(cfg.shrink_seconds >= 0) || cfg.shrink_trials < 1)
+      c.fail(w, "witnesses", "expected per_shape >= 0, shrink_seconds >= 0, max_trials >= 1");
+  }
+  const auto fams = root["families"];
+  if (!fams || !fams.IsSequence() || fams.size() == 0)
+    c.fail(fams ? fams : root, "families", "expected a non-empty list");
+  for (const auto& f : fams) {
+    c.keys(f, "families", {"family", "count", "resolutions", "files", "dilate6"});
+    FamilySpec fs_;
+    if (!f["family"]) c.fail(f, "families", "every entry needs 'family'");
+    try {
+      fs_.family = parse_family(c.get<std::string>(f["family"], "family"));
+    } catch (const InvalidInput& e) {
+      c.fail(f["family"], "family", e.what());
+    }
+    fs_.count = f["count"] ? c.get<int>(f["count"], "count") : 1;
+    if (fs_.count < 0 || fs_.count > 100000) c.fail(f["count"], "count", "expected 0..100000");
+    if (f["resolutions"]) fs_.resolutions = c.ints(f["resolutions"], "resolutions", 8, 128);
+    if (f["dilate6"]) fs_.dilate6 = c.get<bool>(f["dilate6"], "dilate6");
+    if (fs_.family == Family::Mesh) {
+      if (!f["files"] || !f["files"].IsSequence())
+        c.fail(f, "files", "the mesh family needs a list 'files' (files or folders)");
+      for (const auto& p : f["files"]) {
+        const fs::path path = resolve(c.get<std::string>(p, "files"), base_dir);
+        if (fs::is_directory(path)) {
+          std::vector<fs::path> found;
+          for (const auto& e : fs::directory_iterator(path))
+            if (e.is_regular_file() && is_mesh_file(e.path())) found.push_back(e.path());
+          std::sort(found.begin(), found.end());
+          for (const auto& m : found) {
+            // Only closed, valid meshes take part; the others are listed in the notes.
+            try {
+              TriangleMesh mesh = read_mesh(m);
+              const MeshReport rep = validate(mesh);
+              if (!rep.is_closed() || !rep.is_manifold() || !rep.is_oriented() ||
+                  rep.duplicate_faces || rep.self_intersections) {
+                cfg.notes.push_back(m.string() + ": skipped (" + rep.defects() + ")");
+                continue;
+              }
+            } catch (const Error& e) {
+              cfg.notes.push_back(m.string() + ": skipped (" + e.what() + ")");
+              continue;
+            }
+            fs_.meshes.push_back(m);
+          }
+        } else if (fs::is_regular_file(path)) {
+          fs_.meshes.push_back(path);
+        } else {
+          cfg.notes.push_back(path.string() + ": not found (meshes from it skipped)");
+        }
+      }
+    }
+    cfg.families.push_back(std::move(fs_));
+  }
+  return cfg;
+}
+
+StudyConfig load_study_config(const fs::path& path) {
+  if (!fs::is_regular_file(path)) throw IoError(path.string() + ": config not found");
+  return parse_study_config(harness::slurp(path), path.string(), path.parent_path());
+}
+
+std::vector<ShapeSpec> shape_list(const StudyConfig& cfg) {
+  // Per family: its shapes, each a group of resolutions.
+  std::vector<std::vector<std::vector<ShapeSpec>>> groups;
+  for (const auto& f : cfg.families) {
+    std::vector<std::vector<ShapeSpec>> g;
+    const auto& res = f.resolutions.empty() ? cfg.resolutions : f.resolutions;
+    for (int i = 0; i < f.count; ++i) {
+      const std::size_t files = f.family == Family::Mesh ? f.meshes.size() : 1;
+      for (std::size_t m = 0; m < files; ++m) {
+        std::vector<ShapeSpec> one;
+        for (int r : res) {
+          ShapeSpec s;
+          s.family = f.family;
+          s.index = i;
+          s.resolution = r;
+          s.seed = cfg.seed;
+          s.dilate6 = f.dilate6;
+          if (f.family == Family::Mesh) {
+            s.mesh = f.meshes[m];
+            s.mesh_name = f.meshes[m].stem().string();
+          }
+          one.push_back(s);
+        }
+        g.push_back(std::move(one));
+      }
+    }
+    groups.push_back(std::move(g));
+  }
+  std::vector<ShapeSpec> out;
+  std::set<std::string> ids;
+  const std::size_t views = static_cast<std::size_t>(cfg.ortho_views + cfg.persp_views);
+  std::size_t cases = 0;
+  for (std::size_t round = 0;; ++round) {
+    bool any = false;
+    for (const auto& g : groups) {
+      if (round >= g.size()) continue;
+      any = true;
+      for (const auto& s : g[round]) {
+        if (cfg.budget_cases && cases >= cfg.budget_cases) return out;
+        if (!ids.insert(s.id()).second) continue;  // the same family listed twice
+        out.push_back(s);
+        cases += views;
+      }
+    }
+    if (!any) break;
+  }
+  return out;
+}
+
+std::vector<Camera> shape_views(const StudyConfig& cfg, const ShapeSpec& s) {
+  // Seeded by the shape without its resolution: a shape has the same views at every resolution.
+  Rng r(
+      mix_seed(cfg.seed, "views/" + std::string(to_string(s.family)) + "/" + s.mesh_name, s.index));
+  std::vector<Camera> v;
+  for (int i = 0; i < cfg.ortho_views; ++i) v.push_back(Camera::orthographic(r.unit_vector()));
+  for (int i = 0; i < cfg.persp_views; ++i) {
+    const Vec3 c = r.unit_vector() * r.uniform(cfg.persp_min, cfg.persp_max);
+    const Vec3 look(r.uniform(-0.05, 0.05), r.uniform(-0.05, 0.05), r.uniform(-0.05, 0.05));
+    v.push_back(Camera::perspective(c, look));
+  }
+  return v;
+}
+
+// --- one shape ------------------------------------------------------------------------------
+
+namespace {
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+const std::vector<std::string> kShapeHeader = {"order",
+                                               "shape",
+                                               "family",
+                                               "index",
+                                               "res",
+                                               "voxels",
+                                               "dropped",
+                                               "surface",
+                                               "inside",
+                                               "class",
+                                               "claimed",
+                                               "o6_connected",
+                                               "s6_touches_inside",
+                                               "s26_touches_inside",
+                                               "separating6",
+                                               "separating26",
+                                               "mr26_6",
+                                               "mr6_26",
+                                               "critical_O",
+                                               "critical_I",
+                                               "tunnels26",
+                                               "reference",
+                                               "views",
+                                               "time_s",
+                                               "description"};
+const std::vector<std::string> kCaseHeader = {
+    "order",        "shape",         "family",     "res",         "class",      "view",
+    "camera",       "projection",    "surface",    "tested",      "visible6",   "visible26",
+    "leak_inside",  "leak_surface",  "blocked26",  "exact_cubes", "err6_cubes", "err26_cubes",
+    "right6_cubes", "right26_cubes", "exact_mesh", "err6_mesh",   "err26_mesh", "right6_mesh",
+    "right26_mesh", "steps6",        "steps26"};
+const std::vector<std::string> kDisHeader = {"order",  "shape",  "class",   "view",
+                                             "camera", "kind",   "i",       "j",
+                                             "k",      "state6", "state26", "witness"};
+const std::vector<std::string> kWitHeader = {"order",        "witness", "shape",   "class",
+                                             "view",         "kind",    "camera",  "voxels_before",
+                                             "voxels_after", "trials",  "minimal", "time_s"};
+
+struct ShapeRows {
+  std::vector<std::string> shape;
+  std::vector<std::vector<std::string>> cases, dis, wit;
+};
+
+std::string coord_json(Coord c) {
+  return "[" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + "]";
+}
+
+/// Save one witness folder; returns its witnesses.csv row.
+std::vector<std::string> save_witness(const StudyConfig& cfg, const StudyOptions& opt,
+                                      const std::string& order, const ShapeSpec& spec,
+                                      const std::string& id, int view, const Camera& cam,
+                                      const Witness& w0) {
+  Stopwatch sw;
+  ShrinkOptions so;
+  so.normals = cfg.normals;
+  so.criterion = cfg.criterion;
+  so.seconds = cfg.shrink_seconds;
+  so.max_trials = cfg.shrink_trials;
+  ShrinkReport rep;
+  const Witness w = shrink(w0, cam, so, &rep);
+  const fs::path dir = opt.out / "witnesses" / id;
+  fs::create_directories(dir);
+  write_vol(dir / "scene.vol", w.scene);
+  // Decide the shrunk witness again (what the files must show).
+  const ClassifiedScene cs = classify(w.scene, Border::Six);
+  const SurfacePoints pts = surface_points(cs);
+  const std::vector<Vec3> normals = estimate_normals(cs, pts, cfg.normals);
+  const ViewRuns runs = run_view(cs, pts, normals, cam, cfg.criterion);
+  const VisibilityIndex index(cs, pts, false);
+  const std::int32_t pi = index.find(cs.spec().linear(w.point));
+  if (pi < 0) throw InvalidInput("witness " + id + ": the point is no surface point");
+  const PointVisibility& v6 = runs.six[static_cast<std::size_t>(pi)];
+  const PointVisibility& v26 = runs.twentysix[static_cast<std::size_t>(pi)];
+  if (disagreement(v6.state, v26.state) != w.kind)
+    throw InvalidInput("witness " + id + ": the shrunk volume lost the disagreement");
+  const Topology topo = topology(cs);
+  const std::string cls = surface_class(topo);
+  std::string checks;
+  for (const auto& [k, v] : check_list(topo))
+    checks += std::string(checks.empty() ? "" : ", ") + json_str(k) + ": " + json_str(v);
+  const std::string camera = cam.option_syntax();
+  const std::string nname = cfg.normals.name();
+  const Vec3 pw = cs.spec().world(w.point);
+  char pws[128];
+  std::snprintf(pws, sizeof pws, "[%.17g, %.17g, %.17g]", pw.x(), pw.y(), pw.z());
+  std::string j = "{\n";
+  j += "  \"id\": " + json_str(id) + ",\n";
+  j += "  \"scene\": \"scene.vol\",\n";
+  j += "  \"camera\": " + json_str(camera) + ",\n";
+  j += "  \"criterion\": " + json_str(cfg.criterion.name()) + ",\n";
+  j += "  \"normals\": " + json_str(nname) + ",\n";
+  j += "  \"border\": 6,\n";
+  j += "  \"point\": " + coord_json(w.point) + ",\n";
+  j += "  \"point_world\": " + std::string(pws) + ",\n";
+  j += "  \"kind\": " + json_str(to_string(w.kind)) + ",\n";
+  j += "  \"state6\": " + json_str(vox::to_string(v6.state)) + ",\n";
+  j += "  \"blocker6\": " + coord_json(v6.blocker) + ",\n";
+  j += "  \"state26\": " + json_str(vox::to_string(v26.state)) + ",\n";
+  j += "  \"blocker26\": " + coord_json(v26.blocker) + ",\n";
+  j += "  \"class\": " + json_str(cls) + ",\n";
+  j += "  \"claimed\": " + std::string(is_claimed(cls) ? "true" : "false") + ",\n";
+  j += "  \"checks\": {" + checks + "},\n";
+  j += "  \"voxels\": " + std::to_string(w.scene.objects[0].voxels) + ",\n";
+  j += "  \"shrink\": {\"voxels_before\": " + std::to_string(rep.voxels_before) +
+       ", \"trials\": " + std::to_string(rep.trials) +
+       ", \"minimal\": " + (rep.complete ? "true" : "false") + "},\n";
+  j += "  \"source\": {\"shape\": " + json_str(spec.id()) +
+       ", \"family\": " + json_str(to_string(spec.family)) +
+       ", \"seed\": " + std::to_string(cfg.seed) + ", \"view\": " + std::to_string(view) + "},\n";
+  j += "  \"recheck\": [" +
+       json_str("vox visible scene.vol " + camera + " --criterion " + cfg.criterion.name() +
+                " --rays 6 --normals " + nname + " -o rays6.ply") +
+       ", " +
+       json_str("vox visible scene.vol " + camera + " --criterion " + cfg.criterion.name() +
+                " --rays 26 --normals " + nname + " -o rays26.ply") +
+       "]\n}\n";
+  write_file_atomic(dir / "witness.json", j);
+  const auto r6 = ray_until(cs.spec(), w.point, cam, RayModel::Six, v6.blocker);
+  const auto r26 = ray_until(cs.spec(), w.point, cam, RayModel::TwentySix, v26.blocker);
+  write_ray_png(dir / "ray.png", cs, w.point, r6, r26,
+                std::string(to_string(w.kind)) + ": 6 " + vox::to_string(v6.state) + ", 26 " +
+                    vox::to_string(v26.state));
+  if (opt.witness_hook) opt.witness_hook({dir, camera, w.point, v6.state, v26.state});
+  return {order,
+          id,
+          spec.id(),
+          cls,
+          std::to_string(view),
+          to_string(w.kind),
+          camera,
+          std::to_string(rep.voxels_before),
+          std::to_string(rep.voxels_after),
+          std::to_string(rep.trials),
+          rep.complete ? "1" : "0",
+          num(sw.seconds())};
+}
+
+ShapeRows process_shape(const StudyConfig& cfg, const StudyOptions& opt, std::size_t order,
+                        const ShapeSpec& spec) {
+  Stopwatch sw;
+  ShapeRows out;
+  const std::string ord = std::to_string(order);
+  const Shape shape = generate_shape(spec);
+  const std::string id = spec.id();
+  const std::string fam = std::string(to_string(spec.family)) + (spec.dilate6 ? "+d6" : "");
+  const std::string res = std::to_string(spec.resolution);
+  auto shape_row = [&](const std::string& cls, const Topology* t, const std::string& ref,
+                       std::size_t views) {
+    auto b = [](bool x) { return std::string(x ? "1" : "0"); };
+    std::vector<std::string> r = {
+        ord,
+        id,
+        fam,
+        std::to_string(spec.index),
+        res,
+        std::to_string(shape.scene.objects.empty() ? 0 : shape.scene.objects[0].voxels),
+        std::to_string(shape.dropped_voxels)};
+    if (t) {
+      r.insert(r.end(), {std::to_string(t->surface), std::to_string(t->inside), cls,
+                         b(is_claimed(cls)), b(t->o6_connected), b(t->s6_touches_inside),
+                         b(t->s26_touches_inside), b(t->separating6), b(t->separating26),
+                         num(t->mr26_6), num(t->mr6_26), std::to_string(t->critical_O),
+                         std::to_string(t->critical_I), std::to_string(t->tunnels26)});
+    } else {
+      r.insert(r.end(), {"0", "0", cls, "0", "", "", "", "", "", "", "", "", "", ""});
+    }
+    r.insert(r.end(), {ref, std::to_string(views), num(sw.seconds()), shape.description});
+    return r;
+  };
+  if (shape.scene.objects.empty()) {
+    out.shape = shape_row("empty", nullptr, "", 0);
+    return out;
+  }
+  const ClassifiedScene cs = classify(shape.scene, Border::Six);
+  const Topology topo = topology(cs);
+  const std::string cls = surface_class(topo);
+  const bool claimed = is_claimed(cls);
+  const SurfacePoints pts = surface_points(cs);
+  const std::vector<Vec3> normals = estimate_normals(cs, pts, cfg.normals);
+  std::unique_ptr<MeshReference> mref;
+  // The mesh reference needs the object to be the whole solid (no dropped 6-component).
+  if (cfg.mesh_reference && shape.geometry && shape.dropped_voxels == 0)
+    mref = std::make_unique<MeshReference>(
+        *shape.geometry, MeshReferenceOptions{.primitive_detail = cfg.mesh_detail});
+  const std::vector<Camera> views = shape_views(cfg, spec);
+  int saved = 0;
+  for (std::size_t vi = 0; vi < views.size(); ++vi) {
+    const Camera& cam = views[vi];
+    const ViewRuns runs = run_view(cs, pts, normals, cam, cfg.criterion);
+    const std::vector<std::uint8_t> ex_c = cube_visible(cs, pts, cam);
+    std::vector<std::uint8_t> ex_m;
+    if (mref) ex_m = mref->exact_visible(cs, pts, cam);
+    std::size_t tested = 0, vis6 = 0, vis26 = 0, steps6 = 0, steps26 = 0;
+    std::size_t kinds[4] = {0, 0, 0, 0};
+    std::size_t exc = 0, e6c = 0, e26c = 0, r6c = 0, r26c = 0;
+    std::size_t exm = 0, e6m = 0, e26m = 0, r6m = 0, r26m = 0;
+    bool saved_kind[4] = {false, false, false, false};
+    for (std::size_t n = 0; n < pts.size(); ++n) {
+      const PointVisibility &a = runs.six[n], &b = runs.twentysix[n];
+      const bool v6 = a.state == PointState::Visible, v26 = b.state == PointState::Visible;
+      if (a.state != PointState::BackFacing) ++tested;
+      vis6 += v6, vis26 += v26;
+      steps6 += static_cast<std::size_t>(a.steps), steps26 += static_cast<std::size_t>(b.steps);
+      const Kind k = disagreement(a.state, b.state);
+      ++kinds[static_cast<int>(k)];
+      const bool xc = ex_c[n] != 0;
+      exc += xc, e6c += v6 != xc, e26c += v26 != xc;
+      if (k != Kind::None) r6c += v6 == xc, r26c += v26 == xc;
+      if (mref) {
+        const bool xm = ex_m[n] != 0;
+        exm += xm, e6m += v6 != xm, e26m += v26 != xm;
+        if (k != Kind::None) r6m += v6 == xm, r26m += v26 == xm;
+      }
+      if (k == Kind::None || !(claimed || cfg.witnesses_all_classes)) continue;
+      std::string wid;
+      if (!saved_kind[static_cast<int>(k)] && saved < cfg.witnesses_per_shape) {
+        saved_kind[static_cast<int>(k)] = true;
+        ++saved;
+        wid = id + "-v" + std::to_string(vi) + "-" + to_string(k);
+        Witness w{shape.scene, pts.points[n], k, cls};
+        out.wit.push_back(save_witness(cfg, opt, ord, spec, wid, static_cast<int>(vi), cam, w));
+      }
+      const Coord p = pts.points[n];
+      out.dis.push_back({ord, id, cls, std::to_string(vi), cam.option_syntax(), to_string(k),
+                         std::to_string(p.i), std::to_string(p.j), std::to_string(p.k),
+                         vox::to_string(a.state), vox::to_string(b.state), wid});
+    }
+    auto z = [](std::size_t v) { return std::to_string(v); };
+    out.cases.push_back({ord,
+                         id,
+                         fam,
+                         res,
+                         cls,
+                         z(vi),
+                         cam.option_syntax(),
+                         cam.is_perspective() ? "persp" : "ortho",
+                         z(pts.size()),
+                         z(tested),
+                         z(vis6),
+                         z(vis26),
+                         z(kinds[1]),
+                         z(kinds[2]),
+                         z(kinds[3]),
+                         z(exc),
+                         z(e6c),
+                         z(e26c),
+                         z(r6c),
+                         z(r26c),
+                         mref ? z(exm) : "",
+                         mref ? z(e6m) : "",
+                         mref ? z(e26m) : "",
+                         mref ? z(r6m) : "",
+                         mref ? z(r26m) : "",
+                         z(steps6),
+                         z(steps26)});
+  }
+  out.shape = shape_row(cls, &topo, mref ? "mesh+cubes" : "cubes", views.size());
+  return out;
+}
+
+std::string meta_json(const StudyConfig& cfg, std::size_t shapes, const std::string& shard) {
+  std::string s = "{\n";
+  auto kv = [&](const std::string& k, const std::string& raw) {
+    s += "  " + json_str(k) + ": " + raw + ",\n";
+  };
+  kv("name", json_str(cfg.name));
+  kv("kind", json_str("conjecture"));
+  kv("description", json_str(cfg.description));
+  kv("config_source", json_str(cfg.source));
+  kv("config_hash", json_str(harness::hex64(harness::fnv1a64(cfg.text))));
+  kv("shapes", std::to_string(shapes));
+  if (!shard.empty()) kv("shard", json_str(shard));
+  kv("git_revision", json_str(harness::git_revision()));
+  kv("build", json_str(harness::build_stamp()));
+  kv("machine", harness::machine_json());
+  kv("config", json_str(cfg.text));
+  s += "  \"date\": " + json_str(harness::utc_date()) + "\n}\n";
+  return s;
+}
+
+using RowMap = std::map<std::size_t, std::vector<std::vector<std::string>>>;  // by order
+
+void load_rows(const fs::path& file, const std::vector<std::string>& header, RowMap& into) {
+  if (!fs::is_regular_file(file)) return;
+  const Table t = harness::read_csv(file);
+  if (t.header != header) throw InvalidInput(file.string() + ": unexpected columns");
+  for (const auto& r : t.rows) into[std::stoul(r[0])].push_back(r);
+}
+
+void write_rows(const fs::path& file, const std::vector<std::string>& header, const RowMap& rows) {
+  Table t;
+  t.header = header;
+  for (const auto& [o, rs] : rows)
+    for (const auto& r : rs) t.rows.push_back(r);
+  write_file_atomic(file, harness::to_csv(t));
+}
+
+struct Tables {
+  RowMap shapes, cases, dis, wit;
+  void load(const fs::path& dir) {
+    load_rows(dir / "shapes.csv", kShapeHeader, shapes);
+    load_rows(dir / "cases.csv", kCaseHeader, cases);
+    load_rows(dir / "disagreements.csv", kDisHeader, dis);
+    load_rows(dir / "witnesses.csv", kWitHeader, wit);
+  }
+  void write(const fs::path& dir) const {
+    write_rows(dir / "shapes.csv", kShapeHeader, shapes);
+    write_rows(dir / "cases.csv", kCaseHeader, cases);
+    write_rows(dir / "disagreements.csv", kDisHeader, dis);
+    write_rows(dir / "witnesses.csv", kWitHeader, wit);
+  }
+};
+
+}  // namespace
+
+// --- run ------------------------------------------------------------------------------------
+
+StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
+  if (opt.shard_count < 1 || opt.shard_index < 0 || opt.shard_index >= opt.shard_count)
+    throw InvalidInput("--shard: expected I/N with 0 <= I < N");
+  Stopwatch total;
+  StudyReport rep;
+  rep.notes = cfg.notes;
+  const std::vector<ShapeSpec> all = shape_list(cfg);
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) == opt.shard_index)
+      mine.push_back(i);
+  rep.shapes = mine.size();
+  fs::create_directories(opt.out);
+  const bool sharded = opt.shard_count > 1;
+  const std::string shard =
+      sharded ? std::to_string(opt.shard_index) + "/" + std::to_string(opt.shard_count) : "";
+
+  Tables tab;
+  const fs::path meta = opt.out / "meta.json";
+  if (!opt.force && fs::is_regular_file(opt.out / "shapes.csv")) {
+    const std::string m = fs::is_regular_file(meta) ? harness::slurp(meta) : "";
+    const bool same =
+        harness::meta_field(m, "build") == harness::build_stamp() &&
+        harness::meta_field(m, "config_hash") == harness::hex64(harness::fnv1a64(cfg.text)) &&
+        harness::meta_field(m, "shard").value_or("") == shard;
+    if (same) {
+      tab.load(opt.out);
+    } else {
+      rep.notes.push_back((opt.out / "shapes.csv").string() +
+                          " was written by another build, config or shard: recomputing");
+    }
+  }
+  if (tab.shapes.empty()) fs::remove_all(opt.out / "witnesses");
+  write_file_atomic(meta, meta_json(cfg, all.size(), shard));
+  // Drop rows of shapes that are not finished (an interrupted run) or not in this list.
+  std::set<std::size_t> wanted(mine.begin(), mine.end());
+  for (auto* m : {&tab.shapes, &tab.cases, &tab.dis, &tab.wit})
+    for (auto it = m->begin(); it != m->end();)
+      it = (!wanted.count(it->first) || !tab.shapes.count(it->first)) ? m->erase(it) : ++it;
+
+  harness::Progress progress(mine.size(), opt.progress);
+  Stopwatch work, since_flush;
+  std::size_t k = 0;
+  for (std::size_t order : mine) {
+    ++k;
+    if (tab.shapes.count(order)) {
+      ++rep.skipped;
+      continue;
+    }
+    if (cfg.budget_seconds > 0 && total.seconds() > cfg.budget_seconds) {
+      rep.stopped_by_time = true;
+      break;
+    }
+    progress.cell(k - 1, all[order].id(), rep.computed, work.seconds());
+    ShapeRows rows;
+    try {
+      rows = process_shape(cfg, opt, order, all[order]);
+    } catch (const Error& e) {
+      progress.done();
+      tab.write(opt.out);
+      throw InvalidInput(cfg.name + ": shape " + all[order].id() + ": " + e.what());
+    }
+    tab.cases[order] = rows.cases;
+    if (!rows.dis.empty()) tab.dis[order] = rows.dis;
+    if (!rows.wit.empty()) tab.wit[order] = rows.wit;
+    tab.shapes[order] = {rows.shape};
+    ++rep.computed;
+    if (since_flush.seconds() > 5.0) {
+      tab.write(opt.out);
+      since_flush = Stopwatch();
+    }
+  }
+  progress.cell(mine.size(), "done", rep.computed, work.seconds());
+  progress.done();
+  tab.write(opt.out);
+  for (const auto& [o, rs] : tab.cases) rep.cases += rs.size();
+  for (const auto& [o, rs] : tab.wit) rep.witnesses += rs.size();
+  if (!sharded) write_file_atomic(opt.out / "summary.md", study_summary(cfg, opt.out));
+  rep.seconds = total.seconds();
+  return rep;
+}
+
+void merge_study(const StudyConfig& cfg, const fs::path& out, const std::vector<fs::path>& shards) {
+  if (shards.empty()) throw InvalidInput("merge: no shard folder given");
+  Tables tab;
+  const std::string hash = harness::hex64(harness::fnv1a64(cfg.text));
+  fs::create_directories(out);
+  for (const auto& d : shards) {
+    const fs::path m = d / "meta.json";
+    if (!fs::is_regular_file(m)) throw IoError(m.string() + ": not found (not a shard folder)");
+    if (harness::meta_field(harness::slurp(m), "config_hash") != hash)
+      throw InvalidInput(d.string() + ": written for another config (config_hash differs)");
+    Tables t;
+    t.load(d);
+    tab.shapes.merge(t.shapes);
+    tab.cases.merge(t.cases);
+    tab.dis.merge(t.dis);
+    tab.wit.merge(t.wit);
+    if (fs::is_directory(d / "witnesses"))
+      fs::copy(d / "witnesses", out / "witnesses",
+               fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
+  const std::size_t n = shape_list(cfg).size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!tab.shapes.count(i))
+      throw InvalidInput("merge: shape " + std::to_string(i) + " (" + shape_list(cfg)[i].id() +
+                         ") is in no shard folder");
+  tab.write(out);
+  write_file_atomic(out / "meta.json", meta_json(cfg, n, ""));
+  write_file_atomic(out / "summary.md", study_summary(cfg, out));
+}
+
+}  // namespace vox::conjecture

@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file `vox conjecture CONFIG`: the conjecture study as a resumable, shardable sweep over
+/// (shape, view) cases (docs/conjecture.md). Output folder:
+///   meta.json         config text and hash, git revision, build, machine, date (as `vox run`)
+///   shapes.csv        one row per shape: family, resolution, class, every check the rules read
+///   cases.csv         one row per (shape, view): points tested, 6/26 disagreements by kind,
+///                     errors of 6 and 26 against the cube (and mesh) reference
+///   disagreements.csv one row per disagreeing point of a claimed class
+///   witnesses.csv     one row per saved counterexample; witnesses/<id>/ holds scene.vol,
+///                     witness.json, ray.png, rays6.ply, rays26.ply
+///   summary.md        the tables per surface class, from the CSV files only
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "shapes.hpp"
+#include "study.hpp"
+
+namespace vox::conjecture {
+
+struct FamilySpec {
+  Family family = Family::Ball;
+  int count = 0;                              ///< shapes (Mesh: random poses per file)
+  std::vector<int> resolutions;               ///< empty: the config's default
+  std::vector<std::filesystem::path> meshes;  ///< Mesh: the files found
+  bool dilate6 = false;                       ///< shapes are 6-dilated (ShapeSpec::dilate6)
+};
+
+struct StudyConfig {
+  std::string name = "conjecture";
+  std::string description;
+  std::string source;  ///< file path
+  std::string text;    ///< as read (hashed into meta.json)
+  std::uint64_t seed = 1;
+  std::vector<int> resolutions{16, 24, 32};
+  int ortho_views = 4, persp_views = 4;
+  double persp_min = 1.2, persp_max = 3.0;  ///< centre distance from the grid centre (world)
+  NormalSpec normals{};
+  Criterion criterion{};
+  std::size_t budget_cases = 0;  ///< 0: every shape
+  double budget_seconds = 0;     ///< 0: no time limit
+  bool mesh_reference = true;
+  int mesh_detail = 4;
+  int witnesses_per_shape = 2;
+  double shrink_seconds = 10.0;  ///< time cap per witness (a safety net: max_trials binds first)
+  int shrink_trials = 2000;      ///< trial cap per witness (deterministic)
+  bool witnesses_all_classes = false;  ///< also save witnesses of classes not claimed (tests)
+  std::vector<FamilySpec> families;
+  std::vector<std::string> notes;  ///< e.g. a mesh folder that does not exist
+};
+
+/// \throws InvalidInput "<file>:<line>: <key>: <problem>".
+StudyConfig parse_study_config(const std::string& text, const std::string& filename,
+                               const std::filesystem::path& base_dir);
+StudyConfig load_study_config(const std::filesystem::path& path);
+
+/// The ordered shape list (families interleaved, every resolution of a shape in a row) cut
+/// at the case budget: the same list for every shard.
+std::vector<ShapeSpec> shape_list(const StudyConfig& config);
+/// The views of a shape (deterministic in the seed and the shape's id): ortho first.
+std::vector<Camera> shape_views(const StudyConfig& config, const ShapeSpec& shape);
+
+/// What the caller adds to a witness folder (the CLI writes rays6.ply / rays26.ply through the
+/// `vox visible` code path). Called after scene.vol and witness.json exist.
+struct WitnessFiles {
+  std::filesystem::path dir;
+  std::string camera;  ///< `vox visible` option syntax
+  Coord point;
+  PointState state6 = PointState::BackFacing, state26 = PointState::BackFacing;
+};
+using WitnessHook = std::function<void(const WitnessFiles&)>;
+
+struct StudyOptions {
+  std::filesystem::path out;
+  int shard_index = 0, shard_count = 1;
+  bool force = false;
+  bool progress = true;
+  WitnessHook witness_hook;
+};
+
+struct StudyReport {
+  std::size_t shapes = 0, computed = 0, skipped = 0, cases = 0;
+  std::size_t witnesses = 0;
+  bool stopped_by_time = false;
+  double seconds = 0;
+  std::vector<std::string> notes;
+};
+
+StudyReport run_study(const StudyConfig& config, const StudyOptions& options);
+
+/// Join shard folders into `out` (CSV rows in shape order, witness folders copied, summary).
+/// \throws InvalidInput when the shards come from different configs or miss shapes.
+void merge_study(const StudyConfig& config, const std::filesystem::path& out,
+                 const std::vector<std::filesystem::path>& shards);
+
+/// summary.md from the CSV files of a finished folder.
+std::string study_summary(const StudyConfig& config, const std::filesystem::path& dir);
+
+}  // namespace vox::conjecture

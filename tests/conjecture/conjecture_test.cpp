@@ -1,0 +1,421 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The conjecture study: classes are a function of the voxel set (48 cube symmetries), the
+// paper's Fig. 2(a) thin part leaks and is not claimed, the shrinker keeps the disagreement and
+// the class (and its output is 1-minimal by brute force), sweeps are deterministic and shards
+// merge to the unsharded result, and witness files are exactly what `vox visible` writes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "../harness/runner.hpp"
+#include "conjecture/shapes.hpp"
+#include "conjecture/study.hpp"
+#include "conjecture/sweep.hpp"
+#include "vox/io/points.hpp"
+#include "vox/io/volume.hpp"
+
+namespace vox::conjecture {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    m_path = fs::temp_directory_path() /
+             ("vox_conj_" + std::to_string(::getpid()) + "_" + std::to_string(s_n++));
+    fs::create_directories(m_path);
+  }
+  ~TempDir() { fs::remove_all(m_path); }
+  const fs::path& path() const { return m_path; }
+  fs::path operator/(const std::string& s) const { return m_path / s; }
+
+ private:
+  fs::path m_path;
+  static inline int s_n = 0;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Scene make_scene(std::array<int, 3> dims, const std::function<bool(int, int, int)>& in) {
+  GridSpec g;
+  g.dims = dims;
+  Scene s;
+  s.ids = IdGrid(g, 0);
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j)
+      for (int i = 0; i < dims[0]; ++i)
+        if (in(i, j, k)) s.ids.at({i, j, k}) = 1;
+  s.recount();
+  return s;
+}
+
+/// Fig. 2(a) as one object: a two-voxel digital plane c <= x+y+z <= c+1 in front of a block,
+/// joined to it by a bar (so that the object is 6-connected). Viewed along −(1,1,1), 26-rays of
+/// block points with x+y+z ≡ c+2 (mod 3) step over the plane.
+Scene fig2a() {
+  const int c = 36;
+  return make_scene({30, 30, 30}, [&](int i, int j, int k) {
+    const int s = i + j + k;
+    if (i >= 2 && j >= 2 && k >= 2 && i < 28 && j < 28 && k < 28 && s >= c && s <= c + 1)
+      return true;
+    if (i >= 3 && j >= 3 && k >= 3 && i <= 8 && j <= 8 && k <= 8) return true;
+    return j == 8 && k == 8 && i >= 8 && s <= c;  // the bar
+  });
+}
+
+struct Prepared {
+  ClassifiedScene cs;
+  SurfacePoints pts;
+  std::vector<Vec3> normals;
+};
+Prepared prepare(const Scene& s, const NormalSpec& n = {}) {
+  Prepared p{classify(s, Border::Six), {}, {}};
+  p.pts = surface_points(p.cs);
+  p.normals = estimate_normals(p.cs, p.pts, n);
+  return p;
+}
+
+TEST(ConjectureClasses, Fig2aThinPartLeaksAndIsNotClaimed) {
+  const Prepared f = prepare(fig2a());
+  const Topology t = topology(f.cs);
+  EXPECT_GT(t.tunnels26, 0u);
+  const std::string cls = surface_class(t);
+  EXPECT_EQ(cls, "thin");
+  EXPECT_FALSE(is_claimed(cls));
+  const Camera cam = Camera::orthographic(-Vec3(1, 1, 1));
+  const ViewRuns r = run_view(f.cs, f.pts, f.normals, cam);
+  int leaks = 0;
+  for (std::size_t n = 0; n < f.pts.size(); ++n) {
+    const Kind k = disagreement(r.six[n].state, r.twentysix[n].state);
+    const Coord p = f.pts.points[n];
+    // Block points in the plane's shadow on the slipping residue: 26 visible, 6 blocked.
+    if (p.i <= 8 && p.j <= 8 && p.k <= 8 && (p.i + p.j + p.k - 38) % 3 == 0 &&
+        r.twentysix[n].state == PointState::Visible && r.six[n].state != PointState::Visible) {
+      EXPECT_TRUE(k == Kind::LeakInside || k == Kind::LeakSurface);
+      ++leaks;
+    }
+  }
+  EXPECT_GT(leaks, 0);
+}
+
+TEST(ConjectureClasses, KnownShapes) {
+  // A thick cube's 6-border: (6,26) surface (design reference), closed, no tunnels.
+  const Scene cube = make_scene({12, 12, 12}, [](int i, int j, int k) {
+    return i >= 2 && j >= 2 && k >= 2 && i <= 9 && j <= 9 && k <= 9;
+  });
+  const Topology t = topology(classify(cube, Border::Six));
+  EXPECT_EQ(t.mr6_26, 1.0);
+  EXPECT_LT(t.mr26_6, 1.0);
+  EXPECT_EQ(t.tunnels26, 0u);
+  EXPECT_TRUE(t.well_composed());
+  EXPECT_EQ(surface_class(t), "dt-wc");
+  // A one-voxel plate has no inside point: open.
+  const Scene plate = make_scene({12, 12, 5}, [](int i, int j, int k) {
+    return k == 2 && i >= 2 && j >= 2 && i <= 9 && j <= 9;
+  });
+  EXPECT_EQ(surface_class(topology(classify(plate, Border::Six))), "open");
+  // Two cubes sharing only an edge (not 6-connected as one object is impossible, so join them
+  // by a face elsewhere): the edge contact is a critical configuration.
+  const Scene l = make_scene({14, 14, 14}, [](int i, int j, int k) {
+    const bool a = i >= 2 && i <= 5 && j >= 2 && j <= 5 && k >= 2 && k <= 11;
+    const bool b = i >= 6 && i <= 9 && j >= 6 && j <= 9 && k >= 2 && k <= 5;
+    const bool bridge =
+        i >= 2 && i <= 9 && j >= 2 && j <= 9 && k >= 8 && k <= 11 && (i <= 5 || j >= 6);
+    return a || b || bridge;
+  });
+  EXPECT_FALSE(topology(classify(l, Border::Six)).well_composed());
+}
+
+TEST(ConjectureClasses, InvariantUnderTheFortyEightCubeSymmetries) {
+  std::vector<Scene> scenes;
+  for (Family f :
+       {Family::Torus, Family::Polycube, Family::Slab, Family::Difference, Family::Ellipsoid}) {
+    ShapeSpec s;
+    s.family = f;
+    s.index = 3;
+    s.resolution = 16;
+    s.seed = 7;
+    scenes.push_back(generate_shape(s).scene);
+  }
+  scenes.push_back(fig2a());
+  std::set<std::string> classes;
+  for (const Scene& s : scenes) {
+    const Topology ref = topology(classify(s, Border::Six));
+    classes.insert(surface_class(ref));
+    const std::array<std::array<int, 3>, 6> perms = {
+        {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};
+    for (const auto& perm : perms)
+      for (int m = 0; m < 8; ++m) {
+        const std::array<bool, 3> flip = {(m & 1) != 0, (m & 2) != 0, (m & 4) != 0};
+        const Scene t = transform(s, perm, flip);
+        ASSERT_EQ(t.objects[0].voxels, s.objects[0].voxels);
+        const Topology q = topology(classify(t, Border::Six));
+        const std::string where = "perm " + std::to_string(perm[0]) + std::to_string(perm[1]) +
+                                  std::to_string(perm[2]) + " flip " + std::to_string(m);
+        EXPECT_EQ(q.o6_connected, ref.o6_connected) << where;
+        EXPECT_EQ(q.s6_touches_inside, ref.s6_touches_inside) << where;
+        EXPECT_EQ(q.separating6, ref.separating6) << where;
+        EXPECT_EQ(q.separating26, ref.separating26) << where;
+        EXPECT_EQ(q.mr26_6, ref.mr26_6) << where;
+        EXPECT_EQ(q.mr6_26, ref.mr6_26) << where;
+        EXPECT_EQ(q.tunnels26, ref.tunnels26) << where;
+        EXPECT_EQ(q.critical_O, ref.critical_O) << where;
+        EXPECT_EQ(q.critical_I, ref.critical_I) << where;
+        EXPECT_EQ(surface_class(q), surface_class(ref)) << where;
+      }
+  }
+  EXPECT_GE(classes.size(), 2u) << "the shapes should span several classes";
+}
+
+TEST(ConjectureShapes, DeterministicFromTheSeed) {
+  for (Family f : {Family::Ball, Family::Shell, Family::Union, Family::Polycube}) {
+    ShapeSpec s;
+    s.family = f;
+    s.index = 5;
+    s.resolution = 20;
+    s.seed = 11;
+    const Shape a = generate_shape(s), b = generate_shape(s);
+    EXPECT_EQ(a.scene.ids, b.scene.ids) << to_string(f);
+    ASSERT_EQ(a.scene.objects.size(), 1u) << to_string(f);
+    s.seed = 12;
+    EXPECT_NE(generate_shape(s).scene.ids, a.scene.ids) << to_string(f);
+  }
+}
+
+/// A disagreement of `kind` other than None in the scene under the camera, or nullopt.
+std::optional<std::pair<Coord, Kind>> first_disagreement(const Scene& s, const Camera& cam) {
+  const Prepared f = prepare(s);
+  const ViewRuns r = run_view(f.cs, f.pts, f.normals, cam);
+  for (std::size_t n = 0; n < f.pts.size(); ++n) {
+    const Kind k = disagreement(r.six[n].state, r.twentysix[n].state);
+    if (k != Kind::None) return std::make_pair(f.pts.points[n], k);
+  }
+  return std::nullopt;
+}
+
+void check_shrink(const Scene& scene, const Camera& cam) {
+  const auto d = first_disagreement(scene, cam);
+  ASSERT_TRUE(d);
+  const std::string cls = surface_class(topology(classify(scene, Border::Six)));
+  Witness w{scene, d->first, d->second, cls};
+  ShrinkOptions so;
+  so.seconds = 60;
+  ASSERT_TRUE(holds(w, cam, so));
+  ShrinkReport rep;
+  const Witness s = shrink(w, cam, so, &rep);
+  EXPECT_LT(rep.voxels_after, rep.voxels_before);
+  EXPECT_EQ(s.scene.objects[0].voxels, rep.voxels_after);
+  EXPECT_EQ(s.kind, w.kind);
+  // Independent re-check with the full-scene path: classification and compute_visibility.
+  const Prepared f = prepare(s.scene);
+  EXPECT_EQ(surface_class(topology(f.cs)), cls);
+  const ViewRuns r = run_view(f.cs, f.pts, f.normals, cam);
+  bool found = false;
+  for (std::size_t n = 0; n < f.pts.size(); ++n)
+    if (f.pts.points[n] == s.point) {
+      found = true;
+      EXPECT_EQ(disagreement(r.six[n].state, r.twentysix[n].state), w.kind);
+    }
+  EXPECT_TRUE(found);
+  // World position of the point is kept (the camera is unchanged).
+  EXPECT_TRUE(s.scene.spec().world(s.point).isApprox(scene.spec().world(d->first)));
+  // 1-minimal: removing any single voxel (other than p) loses the property.
+  if (rep.complete && rep.voxels_after <= 400) {
+    for (std::size_t v = 0; v < s.scene.ids.size(); ++v) {
+      if (!s.scene.ids[v] || s.scene.spec().coord(v) == s.point) continue;
+      Grid3<std::uint8_t> mask(s.scene.spec(), 0);
+      for (std::size_t u = 0; u < mask.size(); ++u) mask[u] = s.scene.ids[u] != 0 && u != v;
+      Witness t = s;
+      t.scene = single_object(mask, s.point);
+      EXPECT_FALSE(holds(t, cam, so)) << "voxel " << v << " was removable";
+    }
+  }
+}
+
+TEST(ConjectureShrink, KeepsTheDisagreementAndTheClassThinPart) {
+  check_shrink(fig2a(), Camera::orthographic(-Vec3(1, 1, 1)));
+}
+
+TEST(ConjectureShrink, KeepsTheDisagreementAndTheClassGeneratedShape) {
+  // The first generated shape with a disagreement (deterministic search).
+  for (int i = 0; i < 40; ++i) {
+    ShapeSpec s;
+    s.family = i % 2 ? Family::Box : Family::Ellipsoid;
+    s.index = i;
+    s.resolution = 16;
+    const Shape sh = generate_shape(s);
+    for (Vec3 d : {Vec3(0.3, -0.5, -0.8), Vec3(-0.7, 0.2, 0.4), Vec3(0.1, 0.9, -0.2)}) {
+      const Camera cam = Camera::orthographic(d);
+      if (first_disagreement(sh.scene, cam)) {
+        SCOPED_TRACE(s.id());
+        check_shrink(sh.scene, cam);
+        return;
+      }
+    }
+  }
+  GTEST_SKIP() << "no disagreement among the searched shapes";
+}
+
+StudyConfig tiny_config(const std::string& witness_classes) {
+  const std::string text = R"(kind: conjecture
+name: tiny
+seed: 5
+resolutions: [16]
+views: {ortho: 2, persp: 2}
+mesh_reference: {enabled: true, detail: 3}
+witnesses: {per_shape: 1, shrink_seconds: 60, max_trials: 300, classes: )" +
+                           witness_classes + R"(}
+families:
+  - {family: slab, count: 2}
+  - {family: ball, count: 1}
+  - {family: polycube, count: 2}
+)";
+  return parse_study_config(text, "tiny.yaml", ".");
+}
+
+harness::Table without_time(const fs::path& p) {
+  harness::Table t = harness::read_csv(p);
+  const int c = t.column("time_s");
+  if (c >= 0)
+    for (auto& r : t.rows) r[static_cast<std::size_t>(c)].clear();
+  return t;
+}
+
+TEST(ConjectureSweep, DeterministicForASeedAndShardsMergeToTheSameResult) {
+  const StudyConfig cfg = tiny_config("all");
+  TempDir a, b, s0, s1, m;
+  StudyOptions o;
+  o.progress = false;
+  o.out = a.path();
+  const StudyReport ra = run_study(cfg, o);
+  EXPECT_EQ(ra.cases, 5u * 4u);
+  EXPECT_GT(ra.witnesses, 0u);
+  o.out = b.path();
+  run_study(cfg, o);
+  for (const char* f : {"shapes.csv", "cases.csv", "disagreements.csv", "witnesses.csv"})
+    EXPECT_EQ(without_time(a / f).rows, without_time(b / f).rows) << f;
+  for (const auto& e : fs::directory_iterator(a / "witnesses"))
+    EXPECT_EQ(slurp(e.path() / "scene.vol"),
+              slurp(b / "witnesses" / e.path().filename().string() / "scene.vol"));
+  // Resume: a second run in the same folder computes nothing.
+  o.out = a.path();
+  EXPECT_EQ(run_study(cfg, o).computed, 0u);
+  // Shards + merge.
+  o.shard_count = 2;
+  o.shard_index = 0, o.out = s0.path();
+  run_study(cfg, o);
+  o.shard_index = 1, o.out = s1.path();
+  run_study(cfg, o);
+  EXPECT_THROW(merge_study(cfg, m.path(), {s0.path()}), InvalidInput);
+  merge_study(cfg, m.path(), {s0.path(), s1.path()});
+  for (const char* f : {"shapes.csv", "cases.csv", "disagreements.csv", "witnesses.csv"})
+    EXPECT_EQ(without_time(a / f).rows, without_time(m / f).rows) << f;
+  // Different seed, different shapes.
+  StudyConfig other = cfg;
+  other.seed = 6;
+  EXPECT_NE(shape_list(other)[0].id(), "");
+  TempDir c;
+  o.shard_count = 1, o.shard_index = 0, o.out = c.path();
+  run_study(other, o);
+  EXPECT_NE(without_time(a / "cases.csv").rows, without_time(c / "cases.csv").rows);
+}
+
+TEST(ConjectureSweep, BadConfigsNameTheFileAndTheKey) {
+  auto msg = [](const std::string& text) {
+    try {
+      parse_study_config(text, "bad.yaml", ".");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(msg("kind: run\nfamilies: [{family: ball}]\n").find("bad.yaml:1: kind"),
+            std::string::npos);
+  EXPECT_NE(msg("kind: conjecture\nfamilies: [{family: blob}]\n").find("unknown shape family"),
+            std::string::npos);
+  EXPECT_NE(msg("kind: conjecture\nfoo: 1\nfamilies: [{family: ball}]\n").find("foo: unknown key"),
+            std::string::npos);
+  EXPECT_NE(msg("kind: conjecture\nnormals: true\nfamilies: [{family: ball}]\n").find("normals"),
+            std::string::npos);
+}
+
+int run(const std::string& cmd) {
+  const int raw = std::system(cmd.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+std::string json_string(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\": \"");
+  if (at == std::string::npos) return "";
+  const auto b = at + key.size() + 5;
+  return json.substr(b, json.find('"', b) - b);
+}
+
+TEST(ConjectureWitness, FilesAreWhatVoxVisibleWrites) {
+  TempDir d;
+  const std::string cfg = R"(kind: conjecture
+name: tiny
+seed: 5
+resolutions: [16]
+views: {ortho: 2, persp: 2}
+witnesses: {per_shape: 2, shrink_seconds: 60, max_trials: 200, classes: all}
+families:
+  - {family: slab, count: 2}
+)";
+  std::ofstream(d / "tiny.yaml") << cfg;
+  ASSERT_EQ(run(std::string(VOX_CLI) + " conjecture " + (d / "tiny.yaml").string() + " --out " +
+                (d / "out").string() + " --quiet > " + (d / "log").string() + " 2>&1"),
+            0)
+      << slurp(d / "log");
+  int checked = 0;
+  for (const auto& e : fs::directory_iterator(d / "out" / "witnesses")) {
+    const fs::path w = e.path();
+    const std::string json = slurp(w / "witness.json");
+    const std::string camera = json_string(json, "camera");
+    const std::string normals = json_string(json, "normals");
+    const std::string crit = json_string(json, "criterion");
+    ASSERT_FALSE(camera.empty());
+    for (const char* rays : {"6", "26"}) {
+      const std::string out = (d / (std::string("x") + rays + ".ply")).string();
+      ASSERT_EQ(run("cd " + w.string() + " && " + VOX_CLI + " visible scene.vol " + camera +
+                    " --criterion " + crit + " --rays " + rays + " --normals " + normals + " -o " +
+                    out + " > /dev/null"),
+                0);
+      EXPECT_EQ(slurp(out), slurp(w / (std::string("rays") + rays + ".ply")))
+          << w << " rays " << rays;
+    }
+    // The point's states in the two files differ as witness.json says.
+    const PointsPly p6 = read_points_ply(w / "rays6.ply"), p26 = read_points_ply(w / "rays26.ply");
+    const auto at = json.find("\"point\": [");
+    ASSERT_NE(at, std::string::npos);
+    Coord p;
+    ASSERT_EQ(std::sscanf(json.c_str() + at, "\"point\": [%d, %d, %d]", &p.i, &p.j, &p.k), 3);
+    bool found = false;
+    for (std::size_t n = 0; n < p6.points.size(); ++n)
+      if (p6.points.points[n] == p) {
+        found = true;
+        EXPECT_EQ(to_string(disagreement(p6.visibility[n].state, p26.visibility[n].state)),
+                  json_string(json, "kind"));
+      }
+    EXPECT_TRUE(found);
+    EXPECT_TRUE(fs::is_regular_file(w / "ray.png"));
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
+}  // namespace
+}  // namespace vox::conjecture
