@@ -47,10 +47,10 @@ fs::path find_config(const std::string& arg) {
   if (arg.empty() || arg.find('/') == std::string::npos) {
     const std::string name = (arg.empty() ? std::string("canonical") : arg);
     if (fs::is_regular_file(arg) && !arg.empty()) return arg;
-    for (const fs::path& base : {fs::current_path(), fs::path(VOX_CONJECTURE_SOURCE_DIR)}) {
-      const fs::path p = base / rel / (name + ".yaml");
-      if (fs::is_regular_file(p)) return p;
-    }
+    if (const fs::path p = fs::path(rel) / (name + ".yaml"); fs::is_regular_file(p)) return p;
+    if (const fs::path p = fs::path(VOX_CONJECTURE_SOURCE_DIR) / rel / (name + ".yaml");
+        fs::is_regular_file(p))
+      return p;
     throw IoError("conjecture config '" + name + "' not found (looked for " + rel + name +
                   ".yaml here and in the source tree)");
   }

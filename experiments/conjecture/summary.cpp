@@ -202,12 +202,19 @@ std::string study_summary(const StudyConfig& cfg, const fs::path& dir) {
         s += line;
       } else {
         std::snprintf(line, sizeof line,
-                      "- **%s**: refuted. %zu disagreements in %zu of %zu cases (%zu leaks "
-                      "through inside points, %zu through surface points, %zu blocked only for "
-                      "26).",
-                      c.c_str(), a.dis(), a.disagreeing_cases, a.cases, a.leak_inside,
-                      a.leak_surface, a.blocked26);
+                      "- **%s**: \"26-rays give the same visible set as 6-rays\" is refuted: "
+                      "%zu disagreements in %zu of %zu cases (%zu shapes, %zu points tested): "
+                      "%zu leaks through inside points, %zu past surface points, %zu blocked "
+                      "only for 26. On the disagreeing points the cube reference sides with 26 "
+                      "%zu times and with 6 %zu times.",
+                      c.c_str(), a.dis(), a.disagreeing_cases, a.cases, a.shapes, a.tested,
+                      a.leak_inside, a.leak_surface, a.blocked26, a.r26c, a.r6c);
         s += line;
+        if (a.leak_inside == 0) {
+          std::snprintf(line, sizeof line,
+                        " No 26-ray leaks through an inside point in these %zu cases.", a.cases);
+          s += line;
+        }
         for (const auto& [kind, w] : smallest[c])
           s += " Smallest " + kind + " witness: [" + w.second + "](witnesses/" + w.second + "/) (" +
                std::to_string(w.first) + " voxels).";

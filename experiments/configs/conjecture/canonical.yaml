@@ -14,7 +14,7 @@ normals: tw
 criterion: halfspace
 budget: {cases: 10080, seconds: 900}
 mesh_reference: {enabled: true, detail: 4}
-witnesses: {per_shape: 2, max_trials: 600, shrink_seconds: 30}
+witnesses: {per_shape: 1, max_trials: 400, shrink_seconds: 30}
 families:
   - {family: ball, count: 30}
   - {family: ellipsoid, count: 30}
@@ -31,7 +31,6 @@ families:
   - {family: ball, count: 30, dilate6: true}
   - {family: ellipsoid, count: 30, dilate6: true}
   - {family: box, count: 30, dilate6: true}
-  - {family: aabox, count: 30, dilate6: true}
   - {family: torus, count: 30, dilate6: true}
   - {family: union, count: 30, dilate6: true}
   - {family: difference, count: 30, dilate6: true}
