@@ -17,7 +17,7 @@ foreach(dir ${VOX_TEST_DIRS})
       if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/needs_cgal)
         target_link_libraries(test_${dir} PRIVATE CGAL::CGAL)
       endif()
-      if(dir STREQUAL "cli" OR dir STREQUAL "harness")
+      if(dir STREQUAL "cli" OR dir STREQUAL "harness" OR dir STREQUAL "scale" OR dir STREQUAL "conjecture")
         add_dependencies(test_${dir} vox)  # end-to-end tests run the program
       endif()
       if(dir STREQUAL "harness" OR dir STREQUAL "fuzz")

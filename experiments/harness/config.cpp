@@ -222,7 +222,7 @@ std::string canonical(const Ctx& c, const std::string& axis, const YAML::Node& n
     fail(c, n, key, "unknown value '" + s + "' (expected one of: " + list + ")");
   };
   try {
-    if (axis == "method") return one_of({"stabbing", "per-voxel"});
+    if (axis == "method") return one_of({"fast", "stabbing", "per-voxel"});
     if (axis == "components") return one_of({"keep-all", "keep-largest", "fail"});
     if (axis == "reference") return one_of({"mesh", "cubes", "none"});
     if (axis == "normals") return NormalSpec::parse(s).name();
@@ -681,7 +681,7 @@ Config parse_config(const std::string& text, const std::string& filename, const 
     if (v["method"]) add_axis("method", v["method"], "voxelizer.method");
     if (v["components"]) add_axis("components", v["components"], "voxelizer.components");
   }
-  if (!cfg.axis("method")) add_default_axis("method", {"stabbing"});
+  if (!cfg.axis("method")) add_default_axis("method", {"fast"});
   if (!cfg.axis("components")) add_default_axis("components", {"keep-all"});
   if (const YAML::Node s = root["surface"]) {
     check_keys(c, s, "surface", {"border"});

@@ -312,8 +312,10 @@ std::unique_ptr<SceneState> build_scene(const Config& cfg, const Cell& cell) {
     so.components = comp == "keep-largest" ? ComponentPolicy::KeepLargest
                     : comp == "fail"       ? ComponentPolicy::Fail
                                            : ComponentPolicy::KeepAll;
-    so.method =
-        cell.get("method") == "per-voxel" ? VoxelizeMethod::PerVoxel : VoxelizeMethod::Stabbing;
+    const std::string& method = cell.get("method");
+    so.method = method == "per-voxel"  ? VoxelizeMethod::PerVoxel
+                : method == "stabbing" ? VoxelizeMethod::Stabbing
+                                       : VoxelizeMethod::Fast;
     VoxelizeReport report;
     scene = voxelize_scene(inputs, g, so, &report);
     st->geometry = SceneGeometry::from(inputs, report);
