@@ -360,6 +360,102 @@ TEST(FastVisibility, SkipWithinConsumesThePrefixInsideTheBox) {
   EXPECT_GT(skipped_total, 1000);
 }
 
+TEST(FastVisibility, JumpWithinEqualsSteppingWithNext) {
+  // Oracle: the voxels next() lists one at a time. jump_within (closed form for 6 rays) must
+  // consume exactly the prefix inside the box and leave the walk where next() continues with
+  // the very next voxel; random interleavings of jumps and next() over random rays (random,
+  // integer and half-integer centres, tie-rich directions) and random boxes (around the
+  // current voxel, offset from it, unbounded on some sides).
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  const std::array<int, 3> dims{41, 33, 37};
+  long long jumped_total = 0;
+  int jumps = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Coord p{static_cast<int>(rng() % dims[0]), static_cast<int>(rng() % dims[1]),
+                  static_cast<int>(rng() % dims[2])};
+    RayTarget target;
+    switch (trial % 6) {
+      case 0:  // integer centre, possibly outside the grid
+        target = RayTarget::toward_point(Vec3(static_cast<int>(rng() % 61) - 10,
+                                              static_cast<int>(rng() % 53) - 10,
+                                              static_cast<int>(rng() % 57) - 10));
+        break;
+      case 1:  // half-integer centre
+        target = RayTarget::toward_point(Vec3((static_cast<int>(rng() % 101) - 10) / 2.0,
+                                              (static_cast<int>(rng() % 85) - 10) / 2.0,
+                                              (static_cast<int>(rng() % 93) - 10) / 2.0));
+        break;
+      case 2:  // random centre
+        target =
+            RayTarget::toward_point(Vec3(20 + 15 * g(rng), 16 + 15 * g(rng), 18 + 15 * g(rng)));
+        break;
+      case 3: {  // exact diagonals and small integer directions (edge and corner ties)
+        const int d[3] = {static_cast<int>(rng() % 5) - 2, static_cast<int>(rng() % 5) - 2,
+                          static_cast<int>(rng() % 5) - 2};
+        if (d[0] == 0 && d[1] == 0 && d[2] == 0) continue;
+        target = RayTarget::along(Vec3(d[0], d[1], d[2]));
+        break;
+      }
+      case 4:  // centre at p + small integer offset (ties along the whole segment)
+        target = RayTarget::toward_point(Vec3(p.i + static_cast<int>(rng() % 13) - 6,
+                                              p.j + static_cast<int>(rng() % 13) - 6,
+                                              p.k + static_cast<int>(rng() % 13) - 6));
+        break;
+      default:
+        target = RayTarget::along(Vec3(g(rng), g(rng), g(rng)));
+        break;
+    }
+    const RayOptions opt = parse_ray_options(trial % 5 ? "6" : "26");
+    std::vector<Coord> all;
+    for (Coord q : ray_voxels(p, target, dims, opt)) all.push_back(q);
+    DiscreteRay ray(p, target, dims, opt);
+    Coord q{p.i, p.j, p.k};
+    std::size_t at = 0;
+    for (;;) {
+      if (rng() % 2 == 0) {
+        const Coord cur = at == 0 ? p : all[at - 1];
+        int lo[3], hi[3];
+        const int reach = trial % 3 == 0 ? 40 : 9;
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = cur[a] - static_cast<int>(rng() % reach) + (rng() % 8 == 0 ? 2 : 0);
+          hi[a] = cur[a] + static_cast<int>(rng() % reach) - (rng() % 8 == 0 ? 2 : 0);
+          if (rng() % 10 == 0) lo[a] = INT_MIN;
+          if (rng() % 10 == 0) hi[a] = INT_MAX;
+        }
+        std::size_t expect = 0;
+        while (at + expect < all.size()) {
+          const Coord v = all[at + expect];
+          bool inside = true;
+          for (int a = 0; a < 3; ++a) inside = inside && v[a] >= lo[a] && v[a] <= hi[a];
+          if (!inside) break;
+          ++expect;
+        }
+        ASSERT_EQ(ray.jump_within(lo, hi), static_cast<std::int32_t>(expect))
+            << "trial " << trial << " rays " << to_string(opt) << " at " << at << " of "
+            << all.size();
+        at += expect;
+        jumped_total += static_cast<long long>(expect);
+        ++jumps;
+        if (at == all.size() && rng() % 2) break;
+        continue;
+      }
+      if (!ray.next(q)) break;
+      ASSERT_LT(at, all.size()) << "trial " << trial;
+      ASSERT_EQ(q, all[at]) << "trial " << trial << " at " << at;
+      ++at;
+    }
+    if (at == all.size()) {
+      EXPECT_FALSE(ray.next(q)) << "trial " << trial;
+    }
+    EXPECT_EQ(at, all.size()) << "trial " << trial;
+    DiscreteRay rest(p, target, dims, opt);
+    EXPECT_EQ(rest.count_rest(), static_cast<std::int32_t>(all.size()));
+  }
+  EXPECT_GT(jumps, 20000);
+  EXPECT_GT(jumped_total, 100000);
+}
+
 TEST(FastVisibility, TwoSpheresAt128EqualsReference) {
   std::vector<SceneInput> in;
   for (auto& prim : paper_two_spheres()) in.push_back({prim.name, prim});

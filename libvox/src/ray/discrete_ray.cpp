@@ -211,6 +211,7 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
     m_rem[b] = std::min(grid, seg);
     m_seg_limited[b] = seg <= grid;
   }
+  for (int b = 0; b < 3; ++b) m_rem0[b] = m_rem[b], m_A[b] = A[b];
   for (int b = 0; b < 3; ++b)
     if (m_s[b] != 0 && m_rem[b] == 0 && m_seg_limited[b]) make_infinite(b);
 
@@ -477,6 +478,90 @@ bool DiscreteRay::next(Coord& out) {
   return false;
 }
 
+std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
+  if (m_mode != Mode::Walk6) return skip_within(lo, hi);
+  const Wide big = Wide(1) << 90;  // (2N+1)·|U| below stays < 2^123
+  if (m_A[0] >= big || m_A[1] >= big || m_A[2] >= big) return skip_within(lo, hi);
+  std::int32_t total = 0;
+  auto inside = [&](int b, int x) { return x >= lo[b] && x <= hi[b]; };
+  if (!inside(0, m_v[0]) || !inside(1, m_v[1]) || !inside(2, m_v[2])) {
+    // The current voxel is outside the box: only the next one decides (one next() step).
+    const int m = choose();
+    if (m_rem[m] == 0) return 0;
+    for (int b = 0; b < 3; ++b)
+      if (!inside(b, m_v[b] + (b == m ? m_s[b] : 0))) return 0;
+    step6(m);
+    total = 1;
+  }
+  // Now the current voxel lies in the box: skip_within steps the axis m = choose() while
+  // m_rem[m] > 0 and the new coordinate lies in [lo, hi]. Per axis b (crossings made so far n_b =
+  // m_rem0 − m_rem): `room` further steps stay in the box; the walk stops at crossing N_b = n_b +
+  // room when room < rem (leaves the box), or N_b = n_b + rem when the grid ends the ray there; an
+  // axis whose segment end comes first is only exhausted (made infinite), it stops nothing.
+  Wide N[3] = {0, 0, 0};
+  bool stops[3] = {false, false, false};
+  Wide n[3];
+  for (int b = 0; b < 3; ++b) {
+    n[b] = m_rem0[b] - m_rem[b];
+    if (m_s[b] == 0) continue;
+    Wide room;
+    if (m_s[b] > 0)
+      room = (Wide(m_v[b]) + 1 < lo[b]) ? 0 : std::max<Wide>(0, Wide(hi[b]) - m_v[b]);
+    else
+      room = (Wide(m_v[b]) - 1 > hi[b]) ? 0 : std::max<Wide>(0, Wide(m_v[b]) - lo[b]);
+    if (room < m_rem[b]) {
+      stops[b] = true;
+      N[b] = n[b] + room;
+    } else if (!m_seg_limited[b]) {
+      stops[b] = true;
+      N[b] = n[b] + m_rem[b];
+    }
+  }
+  // The first stopping crossing in the walk's order: smallest τ, ties to the lowest axis.
+  int first = -1;
+  for (int b = 0; b < 3; ++b) {
+    if (!stops[b]) continue;
+    if (first < 0) {
+      first = b;
+      continue;
+    }
+    // τ_b < τ_first  <=>  (2N_b+1)·A_first < (2N_first+1)·A_b (b > first: ties keep first)
+    if ((2 * N[b] + 1) * m_A[first] < (2 * N[first] + 1) * m_A[b]) first = b;
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (m_s[a] == 0) continue;
+    Wide k;
+    if (first < 0) {
+      k = m_rem[a];
+    } else if (a == first) {
+      k = N[a] - n[a];
+    } else {
+      // Crossings c of axis a before the stop: (2c+1)·A_first < P = (2N+1)·A_a, or <= when
+      // a < first (ties go to the lower axis); count of c >= 0.
+      const Wide P = (2 * N[first] + 1) * m_A[a], Q = m_A[first];
+      Wide count;
+      if (a < first)
+        count = P >= Q ? (P - Q) / (2 * Q) + 1 : 0;
+      else
+        count = P > Q ? (P - Q - 1) / (2 * Q) + 1 : 0;
+      k = std::clamp<Wide>(count - n[a], 0, m_rem[a]);
+    }
+    const int ki = static_cast<int>(k);
+    m_v[a] += m_s[a] * ki;
+    m_rem[a] -= ki;
+    n[a] += k;
+    total += ki;
+  }
+  // The error terms e_ij = (2n_i+1)|U_j| − (2n_j+1)|U_i| of the new state, then the axes with
+  // no crossing left inside the segment made infinite again (as step6 and the constructor).
+  m_e[0] = (2 * n[0] + 1) * m_A[1] - (2 * n[1] + 1) * m_A[0];
+  m_e[1] = (2 * n[0] + 1) * m_A[2] - (2 * n[2] + 1) * m_A[0];
+  m_e[2] = (2 * n[1] + 1) * m_A[2] - (2 * n[2] + 1) * m_A[1];
+  for (int b = 0; b < 3; ++b)
+    if (m_s[b] != 0 && m_rem[b] == 0 && m_seg_limited[b]) make_infinite(b);
+  return total;
+}
+
 std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
   std::int32_t n = 0;
   if (m_mode == Mode::Walk6) {
@@ -535,7 +620,7 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
         return m_s[b] > 0 ? Wide(top - m_v[b]) : Wide(m_v[b] - bottom);
       };
       // Four 128-bit divisions: worth it only for long runs (not for one 8^3 brick).
-      if (room(a) < 24) continue;
+      if (room(a) < 8) continue;
       Wide k = std::min<Wide>(room(a), m_t_last == INT_MAX ? Wide(INT_MAX) : Wide(m_t_last - m_t));
       for (int i = 0; i < 2; ++i)
         if (m_w[i] != 0) k = std::min(k, (m_two_a * room(m_b[i]) - m_r[i] - 1) / m_w[i]);
@@ -561,7 +646,7 @@ std::int32_t DiscreteRay::count_rest() {
     // Unbounded box: only the ray's own end stops the skip; then next() lists at most the
     // final voxel of a 26 point target.
     const int lo[3] = {INT_MIN, INT_MIN, INT_MIN}, hi[3] = {INT_MAX, INT_MAX, INT_MAX};
-    n = skip_within(lo, hi);
+    n = jump_within(lo, hi);
   }
   while (next(q)) ++n;
   return n;

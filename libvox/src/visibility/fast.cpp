@@ -491,7 +491,7 @@ struct Query {
       if (t == Accel::kEmptyBrick) {
         int blo[3], bhi[3];
         brick_box(q, id, blo, bhi);
-        steps += ray.skip_within(blo, bhi);
+        steps += ray.jump_within(blo, bhi);
         continue;
       }
       if (kind == Criterion::Kind::Skip && steps <= skip) continue;

@@ -106,6 +106,13 @@ class DiscreteRay {
   /// Mixed: consumes nothing and returns 0). Cost: one integer step per consumed voxel, no
   /// memory reads.
   std::int32_t skip_within(const int lo[3], const int hi[3]);
+  /// Six with FixedAxisOrder: exactly skip_within (same voxels consumed, same state after,
+  /// same return value), in O(1): the parameter where the walk leaves the box (or ends) is
+  /// found by exact integer comparisons of crossing parameters (2n+1)/(2|U_b|), ties in the
+  /// order x, y, z as next(), and every axis' DDA state is advanced by its number of
+  /// crossings before it. Falls back to skip_within's stepping when |U| is too large for
+  /// 128-bit products (>= 2^90) and for the other models.
+  std::int32_t jump_within(const int lo[3], const int hi[3]);
   /// Consume the rest of the ray; returns the number of voxels next() would still list.
   std::int32_t count_rest();
   /// After next() returned a voxel: true unless it was a Supercover block voxel with more
@@ -141,8 +148,10 @@ class DiscreteRay {
   int m_s[3] = {0, 0, 0};    // sign(u_b)
   int m_rem[3] = {0, 0, 0};  // 6: crossings left on each axis before the grid or segment end
   bool m_seg_limited[3] = {false, false, false};
-  Wide m_e[3] = {0, 0, 0};  // 6: (2n_i+1)|U_j| − (2n_j+1)|U_i| for (i,j) = xy, xz, yz
-  Wide m_de[3][3] = {};     // 6: change of m_e when axis m steps
+  int m_rem0[3] = {0, 0, 0};  // 6: m_rem at construction (crossings made = m_rem0 − m_rem)
+  Wide m_A[3] = {0, 0, 0};    // 6: |U_b|
+  Wide m_e[3] = {0, 0, 0};    // 6: (2n_i+1)|U_j| − (2n_j+1)|U_i| for (i,j) = xy, xz, yz
+  Wide m_de[3][3] = {};       // 6: change of m_e when axis m steps
   // 26-line (26 and Mixed): driving axis, minor axes, Bresenham error terms.
   int m_a = 0, m_b[2] = {1, 2};
   int m_t = 0, m_t_last = 0;  // current slice; 26: last slice, Mixed: last 26-step slice
