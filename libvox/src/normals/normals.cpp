@@ -16,6 +16,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "tw_window.hpp"
 #include "vox/core/error.hpp"
 #include "vox/normals/normals.hpp"
 
@@ -200,13 +201,11 @@ NormalSpec NormalSpec::parse(const std::string& text) {
 
 namespace {
 
-constexpr double kFixedScale = 1099511627776.0;  // 2^40
-
-using Fixed3 = std::array<std::int64_t, 3>;
-
-std::int64_t to_fixed(double x) {
-  return std::llround(x * kFixedScale);
-}  // odd: f(−x) = −f(x)
+using detail::Fixed3;
+using detail::in_window;
+using detail::kFixedScale;
+using detail::to_fixed;
+using detail::tw_weight;
 
 /// One window term: offset, its linear-index delta, and the fixed-point vector added when the
 /// offset's voxel is empty for p's object.
@@ -215,27 +214,6 @@ struct Term {
   std::ptrdiff_t delta = 0;
   Fixed3 value{};
 };
-
-double tw_weight(const NormalSpec& s, double d) {
-  switch (s.weight) {
-    case NormalSpec::Weight::One:
-      return 1.0;
-    case NormalSpec::Weight::InverseDistance:
-      return 1.0 / d;
-    case NormalSpec::Weight::Hat:
-      return std::max(0.0, 1.0 - d / (s.radius + 1));
-    case NormalSpec::Weight::Gauss: {
-      const double sigma = s.radius / 2.0;
-      return std::exp(-d * d / (2 * sigma * sigma));
-    }
-  }
-  return 1.0;
-}
-
-bool in_window(const NormalSpec& s, Coord o) {
-  const int d2 = o.i * o.i + o.j * o.j + o.k * o.k;
-  return s.window == NormalSpec::Window::Cube || d2 <= s.radius * s.radius;
-}
 
 /// Σ over the window of (value if q is empty for p's object), exact in int64.
 class EmptySumKernel {
@@ -278,18 +256,9 @@ class EmptySumKernel {
 /// tw: value(q) = w(|q−p|)·(q−p)/|q−p| over the window minus p.
 EmptySumKernel tw_kernel(const GridSpec& grid, const NormalSpec& s) {
   std::vector<Term> terms;
-  const int r = s.radius;
-  for (int k = -r; k <= r; ++k)
-    for (int j = -r; j <= r; ++j)
-      for (int i = -r; i <= r; ++i) {
-        const Coord o{i, j, k};
-        if (o == Coord{} || !in_window(s, o)) continue;
-        const double d = std::sqrt(static_cast<double>(i * i + j * j + k * k));
-        const double c = tw_weight(s, d) / d;  // same bits for every permutation / mirror of o
-        const Fixed3 v{to_fixed(c * i), to_fixed(c * j), to_fixed(c * k)};
-        if (v != Fixed3{0, 0, 0}) terms.push_back({o, 0, v});
-      }
-  return EmptySumKernel(grid, r, std::move(terms));
+  for (const detail::TwTerm& t : detail::tw_window_terms(s))
+    terms.push_back({t.offset, 0, t.value});
+  return EmptySumKernel(grid, s.radius, std::move(terms));
 }
 
 /// cd: grad_a χ_σ(p) = Σ_u χ(p+u)·(g(u+e_a) − g(u−e_a)) over object points (g: normalized

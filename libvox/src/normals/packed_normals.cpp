@@ -14,58 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "tw_window.hpp"
 #include "vox/core/error.hpp"
 #include "vox/normals/normals.hpp"
 
 namespace vox {
 namespace {
 
-constexpr double kFixedScale = 1099511627776.0;  // 2^40, as normals.cpp
 constexpr int kMaxRadius = 16;
 
-using Fixed3 = std::array<std::int64_t, 3>;
-
-std::int64_t to_fixed(double x) {
-  return std::llround(x * kFixedScale);
-}
-
-double tw_weight(const NormalSpec& s, double d) {
-  switch (s.weight) {
-    case NormalSpec::Weight::One:
-      return 1.0;
-    case NormalSpec::Weight::InverseDistance:
-      return 1.0 / d;
-    case NormalSpec::Weight::Hat:
-      return std::max(0.0, 1.0 - d / (s.radius + 1));
-    case NormalSpec::Weight::Gauss: {
-      const double sigma = s.radius / 2.0;
-      return std::exp(-d * d / (2 * sigma * sigma));
-    }
-  }
-  return 1.0;
-}
-
-struct Term {
-  Coord offset;
-  Fixed3 value;
-};
+using detail::Fixed3;
+using detail::kFixedScale;
+using Term = detail::TwTerm;
 
 std::vector<Term> tw_terms(const NormalSpec& s) {
-  std::vector<Term> terms;
-  const int r = s.radius;
-  for (int k = -r; k <= r; ++k)
-    for (int j = -r; j <= r; ++j)
-      for (int i = -r; i <= r; ++i) {
-        const Coord o{i, j, k};
-        const int d2 = i * i + j * j + k * k;
-        if (d2 == 0) continue;
-        if (s.window == NormalSpec::Window::Ball && d2 > r * r) continue;
-        const double d = std::sqrt(static_cast<double>(d2));
-        const double c = tw_weight(s, d) / d;
-        const Fixed3 v{to_fixed(c * i), to_fixed(c * j), to_fixed(c * k)};
-        if (v != Fixed3{0, 0, 0}) terms.push_back({o, v});
-      }
-  return terms;
+  return detail::tw_window_terms(s);
 }
 
 Vec3 fallback_direction(const BoxBits& obj, Coord p) {
