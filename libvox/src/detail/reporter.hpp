@@ -19,4 +19,7 @@ struct Reporter {
   }
 };
 
+/// The whole file; IoError for a missing file, a directory, read errors (src/io/io_util.cpp).
+std::string read_file_bytes(const std::filesystem::path& path, const Reporter& fail);
+
 }  // namespace vox::detail

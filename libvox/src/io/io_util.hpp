@@ -23,9 +23,6 @@ inline std::uint64_t max_inflated(std::uint64_t n) {
   return 1032 * n + 1024;
 }
 
-/// The whole file; IoError for a missing file, a directory, read errors.
-std::string read_file_bytes(const std::filesystem::path& path, const Reporter& fail);
-
 /// "'text'" with control bytes as '?', at most 40 characters (for error messages).
 std::string printable(std::string_view t);
 std::string trim(std::string_view s);

@@ -121,21 +121,6 @@ std::string lower(std::string_view s) {
   return out;
 }
 
-std::string read_file(const fs::path& path, const Reporter& fail) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) fail.io("no such file");
-  if (fs::is_directory(st)) fail.io("is a directory, not a file");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) fail.io(std::string("cannot open: ") + std::strerror(errno));
-  const std::streamoff size = in.tellg();
-  if (size < 0) fail.io("cannot determine the file size");
-  std::string data(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  if (size > 0 && !in.read(data.data(), size)) fail.io("read error");
-  return data;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Polygon soup: what every reader produces, turned into a TriangleMesh with common checks.
 
@@ -851,7 +836,7 @@ TriangleMesh read_mesh(const fs::path& path) {
     fail.io("unknown mesh file extension " + show_token(path.extension().string()) +
             " (expected .off, .obj, .ply or .stl)");
   }
-  const std::string data = read_file(path, fail);
+  const std::string data = detail::read_file_bytes(path, fail);
   if (std::all_of(data.begin(), data.end(), [](char c) { return c == '\n' || is_space(c); }))
     fail.io("empty file");
   Soup soup;
