@@ -2,6 +2,8 @@
 // Bit-packed voxelization for large grids: primitives into bits, 6-components on row runs
 // (union-find, no per-voxel label grid), and the packed scene assembly (voxelize_scene's
 // semantics with objects stored as bit boxes).
+#include "voxelize/methods.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -128,17 +130,8 @@ void unite_rows(const Runs& R, std::vector<std::uint32_t>& parent, std::size_t r
 BitGrid rasterize_bits(const Primitive& primitive, const GridSpec& spec) {
   BitGrid bits(spec);
   if (spec.size() == 0) return bits;
-  std::array<int, 3> lo{0, 0, 0}, hi{spec.dims[0] - 1, spec.dims[1] - 1, spec.dims[2] - 1};
-  if (primitive.kind != Primitive::Kind::HalfSpace) {
-    const Eigen::AlignedBox3d b = primitive.bounds();
-    for (int a = 0; a < 3; ++a) {
-      // The same work limits as rasterize(): contains() decides, the bounds only limit.
-      const double l = std::floor((b.min()[a] - spec.origin[a]) / spec.h) - 1.0;
-      const double u = std::ceil((b.max()[a] - spec.origin[a]) / spec.h) + 1.0;
-      lo[a] = static_cast<int>(std::clamp(l, 0.0, static_cast<double>(spec.dims[a])));
-      hi[a] = static_cast<int>(std::clamp(u, -1.0, static_cast<double>(spec.dims[a] - 1)));
-    }
-  }
+  std::array<int, 3> lo, hi;
+  detail::primitive_index_box(primitive, spec, lo, hi);
   if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return bits;
   const std::size_t sxy = static_cast<std::size_t>(spec.dims[0]) * spec.dims[1];
   tbb::parallel_for(

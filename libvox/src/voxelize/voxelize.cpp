@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The CGAL-free part of voxelization: grid fitting, primitive rasterization, 6-components and
 // scene assembly. Mesh stabbing lives in stabbing.cpp.
+#include "voxelize/methods.hpp"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -74,17 +76,8 @@ GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options) 
 Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec) {
   Grid3<std::uint8_t> mask(spec, 0);
   if (spec.size() == 0) return mask;
-  std::array<int, 3> lo{0, 0, 0}, hi{spec.dims[0] - 1, spec.dims[1] - 1, spec.dims[2] - 1};
-  if (primitive.kind != Primitive::Kind::HalfSpace) {
-    const Eigen::AlignedBox3d b = primitive.bounds();
-    for (int a = 0; a < 3; ++a) {
-      // One voxel of slack on each side: contains() decides, the bounds only limit the work.
-      const double l = std::floor((b.min()[a] - spec.origin[a]) / spec.h) - 1.0;
-      const double u = std::ceil((b.max()[a] - spec.origin[a]) / spec.h) + 1.0;
-      lo[a] = static_cast<int>(std::clamp(l, 0.0, static_cast<double>(spec.dims[a])));
-      hi[a] = static_cast<int>(std::clamp(u, -1.0, static_cast<double>(spec.dims[a] - 1)));
-    }
-  }
+  std::array<int, 3> lo, hi;
+  detail::primitive_index_box(primitive, spec, lo, hi);
   if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return mask;
   tbb::parallel_for(tbb::blocked_range<int>(lo[2], hi[2] + 1),
                     [&](const tbb::blocked_range<int>& r) {
