@@ -30,6 +30,21 @@ set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fsanitize=address,undefined -fno-omit-fram
 set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "")
 set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined" CACHE STRING "")
 
+# Hardware popcount: the packed grids and the visibility bricks count bits in their inner
+# loops, and without -mpopcnt std::popcount is a libgcc call. Used only when this machine's CPU
+# has the instruction (the build runs where it is used); integer-only, so no result changes.
+option(VOX_POPCNT "Use the POPCNT instruction when the build machine has it" ON)
+if(VOX_POPCNT AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CROSSCOMPILING)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-mpopcnt")
+  check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"popcnt\") ? 0 : 1; }"
+                        VOX_HAVE_POPCNT)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(VOX_HAVE_POPCNT)
+    add_compile_options(-mpopcnt)
+  endif()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh CONFIG REQUIRED)  # before CGAL, whose FindOpenMesh.cmake would shadow it
 find_package(CGAL REQUIRED)

@@ -61,8 +61,12 @@ Scene random_scene(std::array<int, 3> dims, unsigned max_id, unsigned seed) {
 const VolumeFormat kAll[] = {VolumeFormat::Vol, VolumeFormat::Binvox, VolumeFormat::Nrrd,
                              VolumeFormat::Vti, VolumeFormat::Raw};
 
-std::string ext(VolumeFormat f) {
-  return "." + to_string(f);
+/// "stem.<format>" (appends: GCC 12 -O2 warns falsely (-Wrestrict) on "literal" + string).
+std::string named(const char* stem, VolumeFormat f) {
+  std::string e = stem;
+  e += '.';
+  e += to_string(f);
+  return e;
 }
 
 TEST(VolumeFormats, ObjectIdRoundTripIsExactInEveryFormat) {
@@ -73,7 +77,7 @@ TEST(VolumeFormats, ObjectIdRoundTripIsExactInEveryFormat) {
       // binvox is cubic; others get a non-cubic grid.
       const Scene s = random_scene(
           f == VolumeFormat::Binvox ? std::array{6, 6, 6} : std::array{7, 5, 3}, 255, 3);
-      const fs::path p = dir / ("a" + ext(f));
+      const fs::path p = dir / named("a", f);
       const auto notes = write_volume(p, s, {.compress = compress});
       const Volume v = read_volume(p);
       EXPECT_EQ(v.format, f);
@@ -98,7 +102,7 @@ TEST(VolumeFormats, WideIdsNeedSixteenBitFormats) {
   const Scene s = random_scene({5, 4, 3}, 40000, 5);
   for (VolumeFormat f : {VolumeFormat::Nrrd, VolumeFormat::Vti, VolumeFormat::Raw}) {
     SCOPED_TRACE(to_string(f));
-    const fs::path p = dir / ("w" + ext(f));
+    const fs::path p = dir / named("w", f);
     write_volume(p, s);
     EXPECT_EQ(read_volume(p).scene.ids, s.ids);
   }
@@ -112,7 +116,7 @@ TEST(VolumeFormats, ClassLabelsRoundTrip) {
   for (VolumeFormat f :
        {VolumeFormat::Vol, VolumeFormat::Nrrd, VolumeFormat::Vti, VolumeFormat::Raw}) {
     SCOPED_TRACE(to_string(f));
-    const fs::path p = dir / ("c" + ext(f));
+    const fs::path p = dir / named("c", f);
     write_volume(p, cs.scene, {.labels = VolumeLabels::Class, .classes = &cs.labels});
     const Volume v = read_volume(p);
     ASSERT_TRUE(v.classes.has_value());
@@ -330,8 +334,8 @@ TEST(VolumeFormats, FormatIsDetectedByMagicWhenTheExtensionIsUnknown) {
   const Scene s = random_scene({4, 4, 4}, 3, 1);
   for (VolumeFormat f :
        {VolumeFormat::Vol, VolumeFormat::Binvox, VolumeFormat::Nrrd, VolumeFormat::Vti}) {
-    write_volume(dir / ("m" + ext(f)), s);
-    fs::rename(dir / ("m" + ext(f)), dir / "m.dat");
+    write_volume(dir / named("m", f), s);
+    fs::rename(dir / named("m", f), dir / "m.dat");
     EXPECT_EQ(detect_volume_format(dir / "m.dat"), f);
     EXPECT_EQ(read_volume(dir / "m.dat").scene.ids, s.ids);
   }
@@ -361,10 +365,10 @@ TEST(VolumeFormats, EveryTruncationFailsAndByteFlipsNeverCrash) {
     for (bool compress : {false, true}) {
       if (compress && f != VolumeFormat::Vol && f != VolumeFormat::Nrrd) continue;
       SCOPED_TRACE(to_string(f) + (compress ? " compressed" : ""));
-      const fs::path full = dir / ("full" + ext(f));
+      const fs::path full = dir / named("full", f);
       write_volume(full, s, {.compress = compress});
       const std::string bytes = read_bytes(full);
-      const fs::path p = dir / ("cut" + ext(f));
+      const fs::path p = dir / named("cut", f);
       if (f == VolumeFormat::Raw)
         fs::copy_file(full.string() + ".json", p.string() + ".json",
                       fs::copy_options::overwrite_existing);

@@ -45,7 +45,7 @@ inline void split8(std::uint32_t chunk, std::uint8_t& surface, std::uint8_t& ins
 }
 
 /// n <= 8 labels of a LabelGrid2 starting at linear index idx, packed as split8 expects.
-inline std::uint32_t chunk_packed(const std::vector<std::uint64_t>& w, std::size_t idx, int n) {
+inline std::uint32_t chunk_packed(const Words& w, std::size_t idx, int n) {
   const std::size_t wi = idx >> 5;
   const unsigned sh = 2 * static_cast<unsigned>(idx & 31);
   std::uint64_t v = w[wi] >> sh;

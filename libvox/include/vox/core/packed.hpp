@@ -14,6 +14,7 @@
 
 #include "vox/core/grid.hpp"
 #include "vox/core/scene.hpp"
+#include "vox/core/words.hpp"
 
 namespace vox {
 
@@ -21,7 +22,7 @@ namespace vox {
 class BitGrid {
  public:
   BitGrid() = default;
-  explicit BitGrid(const GridSpec& spec) : m_spec(spec), m_words((spec.size() + 63) / 64, 0) {}
+  explicit BitGrid(const GridSpec& spec) : m_spec(spec), m_words((spec.size() + 63) / 64) {}
 
   const GridSpec& spec() const { return m_spec; }
   std::size_t size() const { return m_spec.size(); }
@@ -30,8 +31,8 @@ class BitGrid {
   void reset(std::size_t idx) { m_words[idx >> 6] &= ~(std::uint64_t{1} << (idx & 63)); }
   bool at(Coord c) const { return test(m_spec.linear(c)); }
   bool get(Coord c) const { return m_spec.contains(c) && at(c); }
-  std::vector<std::uint64_t>& words() { return m_words; }
-  const std::vector<std::uint64_t>& words() const { return m_words; }
+  Words& words() { return m_words; }
+  const Words& words() const { return m_words; }
   bool operator==(const BitGrid&) const = default;
   /// Bits idx .. idx + 63 (bit b of the result = voxel idx + b; bits beyond size() are 0).
   std::uint64_t bits64(std::size_t idx) const {
@@ -50,7 +51,7 @@ class BitGrid {
 
  private:
   GridSpec m_spec;
-  std::vector<std::uint64_t> m_words;
+  Words m_words;
 };
 
 /// One bit per voxel of a box [lo, lo + dims) of a scene grid (scene index space), stored
@@ -66,8 +67,7 @@ class BoxBits {
         m_dims(dims),
         m_wpr((static_cast<std::size_t>(std::max(dims[0], 0)) + 63) / 64),
         m_words(m_wpr * static_cast<std::size_t>(std::max(dims[1], 0)) *
-                    static_cast<std::size_t>(std::max(dims[2], 0)),
-                0) {}
+                static_cast<std::size_t>(std::max(dims[2], 0))) {}
 
   Coord lo() const { return m_lo; }
   /// One past the last voxel on each axis (scene coordinates).
@@ -105,8 +105,8 @@ class BoxBits {
       i += n;
     }
   }
-  std::vector<std::uint64_t>& words() { return m_words; }
-  const std::vector<std::uint64_t>& words() const { return m_words; }
+  Words& words() { return m_words; }
+  const Words& words() const { return m_words; }
   std::size_t count() const {
     std::size_t n = 0;
     for (std::uint64_t w : m_words) n += static_cast<std::size_t>(std::popcount(w));
@@ -118,7 +118,7 @@ class BoxBits {
   Coord m_lo{};
   std::array<int, 3> m_dims{0, 0, 0};
   std::size_t m_wpr = 0;
-  std::vector<std::uint64_t> m_words;
+  Words m_words;
 };
 
 /// One object of a packed scene: its info (id, name, voxel count) and its voxels on its
@@ -147,7 +147,7 @@ struct PackedScene {
 class LabelGrid2 {
  public:
   LabelGrid2() = default;
-  explicit LabelGrid2(const GridSpec& spec) : m_spec(spec), m_words((spec.size() + 31) / 32, 0) {}
+  explicit LabelGrid2(const GridSpec& spec) : m_spec(spec), m_words((spec.size() + 31) / 32) {}
 
   const GridSpec& spec() const { return m_spec; }
   std::size_t size() const { return m_spec.size(); }
@@ -161,13 +161,13 @@ class LabelGrid2 {
   }
   Label at(Coord c) const { return label(m_spec.linear(c)); }
   Label get(Coord c) const { return m_spec.contains(c) ? at(c) : Label::Empty; }
-  std::vector<std::uint64_t>& words() { return m_words; }
-  const std::vector<std::uint64_t>& words() const { return m_words; }
+  Words& words() { return m_words; }
+  const Words& words() const { return m_words; }
   bool operator==(const LabelGrid2&) const = default;
 
  private:
   GridSpec m_spec;
-  std::vector<std::uint64_t> m_words;
+  Words m_words;
 };
 
 }  // namespace vox
