@@ -268,22 +268,38 @@ TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
     EXPECT_EQ(b.box_lo(), lo);
     EXPECT_EQ(b.box_hi(), hi);
     EXPECT_EQ(a.label({-1, 0, 0}), Label::Empty);
-    // empty_radius: brute-force Chebyshev distance over the bricks.
+    // empty_reach: brute force, growing the cube of bricks from each corner toward each octant
+    // until it holds a non-empty in-grid brick (or reaches the cap).
     const auto nb = a.brick_dims();
-    auto idx = [&](int x, int y, int z) { return x + nb[0] * (y + nb[1] * z); };
-    for (int z = 0; z < nb[2]; ++z)
-      for (int y = 0; y < nb[1]; ++y)
-        for (int x = 0; x < nb[0]; ++x) {
-          int best = VisibilityAccel::kMaxRadius + 1;
-          for (int z2 = 0; z2 < nb[2]; ++z2)
-            for (int y2 = 0; y2 < nb[1]; ++y2)
-              for (int x2 = 0; x2 < nb[0]; ++x2)
-                if (a.brick_table()[idx(x2, y2, z2)] != VisibilityAccel::kEmptyBrick)
-                  best = std::min(best,
-                                  std::max({std::abs(x - x2), std::abs(y - y2), std::abs(z - z2)}));
-          ASSERT_EQ(int(a.empty_radius()[idx(x, y, z)]), best) << x << "," << y << "," << z;
-          ASSERT_EQ(b.empty_radius()[idx(x, y, z)], a.empty_radius()[idx(x, y, z)]);
-        }
+    auto empty_brick = [&](int x, int y, int z) {
+      if (x < 0 || y < 0 || z < 0 || x >= nb[0] || y >= nb[1] || z >= nb[2]) return true;
+      return a.brick_table()[x + nb[0] * (y + nb[1] * z)] == VisibilityAccel::kEmptyBrick;
+    };
+    for (int o = 0; o < 8; ++o) {
+      const int sx = o & 1 ? -1 : 1, sy = o & 2 ? -1 : 1, sz = o & 4 ? -1 : 1;
+      for (int z = 0; z < nb[2]; ++z)
+        for (int y = 0; y < nb[1]; ++y)
+          for (int x = 0; x < nb[0]; ++x) {
+            int r = 0;
+            auto cube_empty = [&](int side) {
+              for (int dz = 0; dz < side; ++dz)
+                for (int dy = 0; dy < side; ++dy)
+                  for (int dx = 0; dx < side; ++dx)
+                    if (!empty_brick(x + sx * dx, y + sy * dy, z + sz * dz)) return false;
+              return true;
+            };
+            auto out = [&](int v, int n) { return v < 0 || v >= n; };
+            while (r < VisibilityAccel::kMaxReach && cube_empty(r + 1)) {
+              ++r;
+              // Every larger cube only adds bricks outside the grid: all empty.
+              if (out(x + sx * r, nb[0]) && out(y + sy * r, nb[1]) && out(z + sz * r, nb[2]))
+                r = VisibilityAccel::kMaxReach;
+            }
+            const std::size_t id = static_cast<std::size_t>(x + nb[0] * (y + nb[1] * z));
+            ASSERT_EQ(int(a.empty_reach(o)[id]), r) << o << ": " << x << "," << y << "," << z;
+            ASSERT_EQ(b.empty_reach(o)[id], a.empty_reach(o)[id]);
+          }
+    }
   }
 }
 
@@ -454,6 +470,67 @@ TEST(FastVisibility, JumpWithinEqualsSteppingWithNext) {
   }
   EXPECT_GT(jumps, 20000);
   EXPECT_GT(jumped_total, 100000);
+}
+
+/// Small objects far apart in a large grid: empty bricks whose reach toward an octant is many
+/// bricks (long jumps, cubes clipped by the grid), rays that pass close to other objects, and
+/// camera centres in the empty space between them (every octant), on and off brick faces.
+TEST(FastVisibility, SparseLargeSceneEqualsReference) {
+  std::mt19937 rng(2026);
+  auto real = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const GridSpec spec{{150, 118, 133}, Vec3::Zero(), 1.0};
+  Scene s;
+  s.ids = IdGrid(spec, 0);
+  std::vector<Vec3> centres;
+  for (ObjectId id = 1; id <= 7; ++id) {
+    const Vec3 c(real(6, 144), real(6, 112), real(6, 127));
+    const double r = real(2.0, 6.5);
+    centres.push_back(c);
+    for (int k = 0; k < spec.dims[2]; ++k)
+      for (int j = 0; j < spec.dims[1]; ++j)
+        for (int i = 0; i < spec.dims[0]; ++i) {
+          const Vec3 v(i, j, k);
+          const bool in = id % 2 ? (v - c).squaredNorm() <= r * r
+                                 : (v - c).cwiseAbs().maxCoeff() <= r;  // balls and cubes
+          if (in && s.ids.at({i, j, k}) == 0) s.ids.at({i, j, k}) = id;
+        }
+  }
+  s.recount();
+  Case c = make_case(classify(std::move(s), Border::Six), 4);
+  ASSERT_GT(c.points.size(), 500u);
+  const VisibilityAccel accel(c.scene, c.points, {.mixed_rays = true});
+  std::vector<Camera> cams;
+  std::normal_distribution<double> g;
+  for (int n = 0; n < 3; ++n) cams.push_back(Camera::orthographic(Vec3(g(rng), g(rng), g(rng))));
+  cams.push_back(Camera::orthographic(Vec3(0, 0, 1)));
+  const Vec3 mid(75, 59, 66);
+  for (int n = 0; n < 5; ++n) {
+    // Generic centres (full-precision doubles), centres on brick faces (multiples of 8 minus
+    // one half: voxel boundaries between bricks) and far outside the grid.
+    Vec3 e(real(-20, 170), real(-20, 138), real(-20, 153));
+    if (n == 1) e = Vec3(39.5, 71.5, 95.5);
+    if (n == 2) e = mid + 400.0 * Vec3(g(rng), g(rng), g(rng)).normalized();
+    bool clear = true;
+    for (const Vec3& o : centres) clear = clear && (e - o).norm() > 12;
+    if (clear) cams.push_back(Camera::perspective(e, mid));
+  }
+  ASSERT_GE(cams.size(), 7u);
+  int failures = 0;
+  std::size_t decided = 0;
+  for (const Camera& cam : cams)
+    for (const char* rays : kRays)
+      for (const char* crit : {"halfspace", "strict"}) {
+        VisibilityOptions opt;
+        opt.rays = parse_ray_options(rays);
+        opt.criterion = Criterion::parse(crit);
+        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+        expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
+                    cam.option_syntax() + " " + rays + " " + crit, failures);
+        for (const auto& r : ref) decided += r.state != PointState::BackFacing;
+      }
+  EXPECT_GT(decided, 10000u);
 }
 
 TEST(FastVisibility, TwoSpheresAt128EqualsReference) {

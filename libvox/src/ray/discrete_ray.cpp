@@ -24,12 +24,20 @@ struct Dyadic {
 };
 
 Dyadic decompose(double x) {
+  // From the IEEE-754 fields (as frexp/ldexp would give, without the library calls): |x| =
+  // f·2^(E−1075) with f the 53-bit significand (implicit bit set for normal numbers).
   if (x == 0.0) return {};
-  int e = 0;
-  const double f = std::frexp(x, &e);  // x = f·2^e, 1/2 <= |f| < 1; f·2^53 is an integer
-  const auto m = static_cast<std::int64_t>(std::ldexp(f, 53));
-  const int tz = std::countr_zero(static_cast<std::uint64_t>(m < 0 ? -m : m));
-  return {m >> tz, e - 53 + tz};
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);
+  std::uint64_t f = bits & ((std::uint64_t{1} << 52) - 1);
+  int e = -1074;  // subnormal: |x| = f·2^-1074
+  if (biased != 0) {
+    f |= std::uint64_t{1} << 52;
+    e = biased - 1075;
+  }
+  const int tz = std::countr_zero(f);
+  const auto m = static_cast<std::int64_t>(f >> tz);
+  return {(bits >> 63) ? -m : m, e + tz};
 }
 
 /// x·2^k, rounded toward −∞ when k < 0. The caller guarantees no overflow.
@@ -66,7 +74,7 @@ Converted convert(const double x[3], const int q[3], bool is_point) {
   }
   if (amax == 0) return out;  // x == q exactly: long double subtraction is exact-or-nonzero
   out.zero = false;
-  const long double negligible = std::ldexp(amax, -40);
+  const long double negligible = amax * 0x1p-40L;  // exact (a power of two)
   bool keep[3];
   Dyadic d[3];
   int S = is_point ? 0 : INT_MIN;
@@ -498,17 +506,21 @@ std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
   // m_rem0 − m_rem): `room` further steps stay in the box; the walk stops at crossing N_b = n_b +
   // room when room < rem (leaves the box), or N_b = n_b + rem when the grid ends the ray there; an
   // axis whose segment end comes first is only exhausted (made infinite), it stops nothing.
-  Wide N[3] = {0, 0, 0};
+  // Counts (crossings, room) are below 2^32: 64-bit locals; only the products are 128-bit.
+  std::int64_t N[3] = {0, 0, 0}, n[3];
   bool stops[3] = {false, false, false};
-  Wide n[3];
   for (int b = 0; b < 3; ++b) {
     n[b] = m_rem0[b] - m_rem[b];
     if (m_s[b] == 0) continue;
-    Wide room;
+    std::int64_t room;
     if (m_s[b] > 0)
-      room = (Wide(m_v[b]) + 1 < lo[b]) ? 0 : std::max<Wide>(0, Wide(hi[b]) - m_v[b]);
+      room = (std::int64_t{m_v[b]} + 1 < lo[b])
+                 ? 0
+                 : std::max<std::int64_t>(0, std::int64_t{hi[b]} - m_v[b]);
     else
-      room = (Wide(m_v[b]) - 1 > hi[b]) ? 0 : std::max<Wide>(0, Wide(m_v[b]) - lo[b]);
+      room = (std::int64_t{m_v[b]} - 1 > hi[b])
+                 ? 0
+                 : std::max<std::int64_t>(0, std::int64_t{m_v[b]} - lo[b]);
     if (room < m_rem[b]) {
       stops[b] = true;
       N[b] = n[b] + room;
@@ -526,11 +538,11 @@ std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
       continue;
     }
     // τ_b < τ_first  <=>  (2N_b+1)·A_first < (2N_first+1)·A_b (b > first: ties keep first)
-    if ((2 * N[b] + 1) * m_A[first] < (2 * N[first] + 1) * m_A[b]) first = b;
+    if (Wide(2 * N[b] + 1) * m_A[first] < Wide(2 * N[first] + 1) * m_A[b]) first = b;
   }
   for (int a = 0; a < 3; ++a) {
     if (m_s[a] == 0) continue;
-    Wide k;
+    std::int64_t k;
     if (first < 0) {
       k = m_rem[a];
     } else if (a == first) {
@@ -538,13 +550,10 @@ std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
     } else {
       // Crossings c of axis a before the stop: (2c+1)·A_first < P = (2N+1)·A_a, or <= when
       // a < first (ties go to the lower axis); count of c >= 0.
-      const Wide P = (2 * N[first] + 1) * m_A[a], Q = m_A[first];
-      Wide count;
-      if (a < first)
-        count = P >= Q ? (P - Q) / (2 * Q) + 1 : 0;
-      else
-        count = P > Q ? (P - Q - 1) / (2 * Q) + 1 : 0;
-      k = std::clamp<Wide>(count - n[a], 0, m_rem[a]);
+      const Wide P = Wide(2 * N[first] + 1) * m_A[a], Q = m_A[first];
+      const Wide count = a < first ? (P >= Q ? (P - Q) / (2 * Q) + 1 : 0)
+                                   : (P > Q ? (P - Q - 1) / (2 * Q) + 1 : 0);
+      k = static_cast<std::int64_t>(std::clamp<Wide>(count - n[a], 0, m_rem[a]));
     }
     const int ki = static_cast<int>(k);
     m_v[a] += m_s[a] * ki;
@@ -554,9 +563,9 @@ std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
   }
   // The error terms e_ij = (2n_i+1)|U_j| − (2n_j+1)|U_i| of the new state, then the axes with
   // no crossing left inside the segment made infinite again (as step6 and the constructor).
-  m_e[0] = (2 * n[0] + 1) * m_A[1] - (2 * n[1] + 1) * m_A[0];
-  m_e[1] = (2 * n[0] + 1) * m_A[2] - (2 * n[2] + 1) * m_A[0];
-  m_e[2] = (2 * n[1] + 1) * m_A[2] - (2 * n[2] + 1) * m_A[1];
+  m_e[0] = Wide(2 * n[0] + 1) * m_A[1] - Wide(2 * n[1] + 1) * m_A[0];
+  m_e[1] = Wide(2 * n[0] + 1) * m_A[2] - Wide(2 * n[2] + 1) * m_A[0];
+  m_e[2] = Wide(2 * n[1] + 1) * m_A[2] - Wide(2 * n[2] + 1) * m_A[1];
   for (int b = 0; b < 3; ++b)
     if (m_s[b] != 0 && m_rem[b] == 0 && m_seg_limited[b]) make_infinite(b);
   return total;

@@ -59,6 +59,11 @@ inline std::uint32_t chunk_dense(const std::vector<Label>& l, std::size_t idx, i
   return v;
 }
 
+/// empty_reach's octant of a ray moving with these signs per axis (0: either).
+inline int octant_of(const int sign[3]) {
+  return (sign[0] < 0 ? 1 : 0) | (sign[1] < 0 ? 2 : 0) | (sign[2] < 0 ? 4 : 0);
+}
+
 inline std::size_t brick_id(const std::array<int, 3>& nb, int x, int y, int z) {
   return static_cast<std::size_t>(x >> kBits) +
          static_cast<std::size_t>(nb[0]) *
@@ -151,38 +156,42 @@ static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<in
   if (lo.i > hi.i) lo = {0, 0, 0}, hi = {-1, -1, -1};  // no object voxel
 }
 
-/// Chebyshev distance (in bricks, capped at cap) to the nearest non-empty brick, by three
-/// separable 1D passes: d(b) = min over s of max(|dx|, |dy|, |dz|).
-static std::vector<std::uint8_t> brick_distance(const std::vector<std::uint32_t>& table,
-                                                const std::array<int, 3>& nb, int cap) {
-  const std::size_t total = table.size();
-  std::vector<std::uint8_t> d(total), e(total);
-  const std::ptrdiff_t stride[3] = {1, nb[0], static_cast<std::ptrdiff_t>(nb[0]) * nb[1]};
-  for (std::size_t b = 0; b < total; ++b)
-    d[b] = table[b] == VisibilityAccel::kEmptyBrick ? static_cast<std::uint8_t>(cap) : 0;
-  for (int axis = 0; axis < 3; ++axis) {
-    const int len = nb[axis];
-    const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
-    tbb::parallel_for(0, nb[o2], [&](int c2) {
-      for (int c1 = 0; c1 < nb[o1]; ++c1) {
-        const std::ptrdiff_t base = c1 * stride[o1] + c2 * stride[o2];
-        for (int x = 0; x < len; ++x) {
-          int best = d[static_cast<std::size_t>(base + x * stride[axis])];
-          for (int t = 1; t < best; ++t) {
-            int v = cap;
-            if (x - t >= 0)
-              v = std::min<int>(v, d[static_cast<std::size_t>(base + (x - t) * stride[axis])]);
-            if (x + t < len)
-              v = std::min<int>(v, d[static_cast<std::size_t>(base + (x + t) * stride[axis])]);
-            best = std::min(best, std::max(t, v));
-          }
-          e[static_cast<std::size_t>(base + x * stride[axis])] = static_cast<std::uint8_t>(best);
+/// empty_reach for octant o: r(b) = 0 for a non-empty brick, else 1 + the smallest r of its 7
+/// neighbours b + (σ0·e0, σ1·e1, σ2·e2), e ∈ {0,1}^3 \ {0} (outside the grid: the cap), capped:
+/// the 3D form of the largest-empty-square recurrence, swept from the far corner of the octant.
+static std::vector<std::uint8_t> empty_reach_of(const std::vector<std::uint32_t>& table,
+                                                const std::array<int, 3>& nb, int o, int cap) {
+  std::vector<std::uint8_t> r(table.size());
+  const int sigma[3] = {(o & 1) ? -1 : 1, (o & 2) ? -1 : 1, (o & 4) ? -1 : 1};
+  auto at = [&](int x, int y, int z) -> int {
+    if (x < 0 || y < 0 || z < 0 || x >= nb[0] || y >= nb[1] || z >= nb[2]) return cap;
+    return r[static_cast<std::size_t>(x) +
+             static_cast<std::size_t>(nb[0]) *
+                 (static_cast<std::size_t>(y) + static_cast<std::size_t>(nb[1]) * z)];
+  };
+  // Visit each axis from the end σ points to, so the neighbours are done first.
+  for (int zi = 0; zi < nb[2]; ++zi) {
+    const int z = sigma[2] > 0 ? nb[2] - 1 - zi : zi;
+    for (int yi = 0; yi < nb[1]; ++yi) {
+      const int y = sigma[1] > 0 ? nb[1] - 1 - yi : yi;
+      for (int xi = 0; xi < nb[0]; ++xi) {
+        const int x = sigma[0] > 0 ? nb[0] - 1 - xi : xi;
+        const std::size_t id =
+            static_cast<std::size_t>(x) +
+            static_cast<std::size_t>(nb[0]) *
+                (static_cast<std::size_t>(y) + static_cast<std::size_t>(nb[1]) * z);
+        if (table[id] != VisibilityAccel::kEmptyBrick) {
+          r[id] = 0;
+          continue;
         }
+        const int x1 = x + sigma[0], y1 = y + sigma[1], z1 = z + sigma[2];
+        const int m = std::min({at(x1, y, z), at(x, y1, z), at(x, y, z1), at(x1, y1, z),
+                                at(x1, y, z1), at(x, y1, z1), at(x1, y1, z1)});
+        r[id] = static_cast<std::uint8_t>(std::min(m + 1, cap));
       }
-    });
-    std::swap(d, e);
+    }
   }
-  return d;
+  return r;
 }
 
 void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occ,
@@ -194,7 +203,8 @@ void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std:
     throw InvalidInput("visibility: " + std::to_string(points.size()) +
                        " surface points given, the labels have " + std::to_string(surfaces) +
                        " surface voxels");
-  m_radius = brick_distance(m_bricks, m_nb, kMaxRadius + 1);
+  tbb::parallel_for(0, 8,
+                    [&](int o) { m_reach[o] = empty_reach_of(m_bricks, m_nb, o, kMaxReach); });
   m_perm.assign(surfaces, -1);
   std::size_t prev = 0;
   for (std::size_t n = 0; n < points.size(); ++n) {
@@ -277,8 +287,8 @@ std::int32_t VisibilityAccel::point_index(Coord c) const {
 }
 
 std::size_t VisibilityAccel::memory_bytes() const {
-  return m_bricks.size() * (sizeof(std::uint32_t) + 1) + m_mixed.size() * sizeof(MixedBrick) +
-         m_perm.size() * sizeof(std::int32_t) + m_near.size();
+  return m_bricks.size() * (sizeof(std::uint32_t) + m_reach.size()) +
+         m_mixed.size() * sizeof(MixedBrick) + m_perm.size() * sizeof(std::int32_t) + m_near.size();
 }
 
 // ---- queries --------------------------------------------------------------------------------
@@ -328,7 +338,6 @@ struct Query {
   const std::uint32_t* table;
   const MixedBrick* mixed;
   const std::int32_t* perm;
-  const std::uint8_t* radius;
   std::array<int, 3> nb;
   int dims[3];
   Coord lo, hi;  // objects' bounding box
@@ -385,13 +394,20 @@ struct Query {
     return Label::Empty;
   }
 
-  /// The cube of empty bricks around q's empty brick (empty_radius), clipped to the grid.
-  void brick_box(Coord q, std::size_t id, int blo[3], int bhi[3]) const {
-    const int r = radius[id] - 1;
+  /// The cube of empty bricks from q's empty brick toward the ray's octant (empty_reach, with
+  /// sign[a] the ray's direction on axis a), clipped to the grid.
+  static void reach_box(Coord q, const std::uint8_t* reach, std::size_t id, const int sign[3],
+                        const int dims[3], int blo[3], int bhi[3]) {
+    const int r = reach[id] - 1;
     for (int a = 0; a < 3; ++a) {
       const int b = q[a] >> kBits;
-      blo[a] = std::max(b - r, 0) * kB;
-      bhi[a] = std::min((b + r) * kB + kB - 1, dims[a] - 1);
+      if (sign[a] >= 0) {
+        blo[a] = b * kB;
+        bhi[a] = std::min((b + r) * kB + kB - 1, dims[a] - 1);
+      } else {
+        blo[a] = std::max(b - r, 0) * kB;
+        bhi[a] = std::min(b * kB + kB - 1, dims[a] - 1);
+      }
     }
   }
 
@@ -402,6 +418,7 @@ struct Query {
     const auto size = static_cast<std::int32_t>(T.entries.size());
     std::int32_t steps = 0;
     PointVisibility out;
+    const std::uint8_t* reach = accel.empty_reach(octant_of(T.sign));
     for (std::int32_t i = 0; i < size;) {
       const auto& e = E[i];
       const Coord q{p.i + e.d[0], p.j + e.d[1], p.k + e.d[2]};
@@ -426,7 +443,7 @@ struct Query {
         // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
         // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
         int blo[3], bhi[3];
-        brick_box(q, id, blo, bhi);
+        reach_box(q, reach, id, T.sign, dims, blo, bhi);
         std::int32_t j = size;
         for (int b = 0; b < 3; ++b) {
           if (T.sign[b] == 0) continue;
@@ -476,6 +493,12 @@ struct Query {
     rays.near_is_dilated = true;
     const RayTarget target = camera.is_perspective() ? persp_target : RayTarget::along(r);
     DiscreteRay ray(p, target, accel.spec().dims, rays, use_near ? &accel.near26() : nullptr);
+    int sign[3];
+    for (int a = 0; a < 3; ++a) {
+      const double u = target.is_point ? target.point_is[a] - p[a] : target.direction[a];
+      sign[a] = u < 0 ? -1 : 1;
+    }
+    const std::uint8_t* reach = accel.empty_reach(octant_of(sign));
     Coord q;
     std::int32_t steps = 0;
     PointVisibility out;
@@ -490,7 +513,7 @@ struct Query {
       const std::uint32_t t = table[id];
       if (t == Accel::kEmptyBrick) {
         int blo[3], bhi[3];
-        brick_box(q, id, blo, bhi);
+        reach_box(q, reach, id, sign, dims, blo, bhi);
         steps += ray.jump_within(blo, bhi);
         continue;
       }
@@ -527,7 +550,6 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
           accel.brick_table(),
           accel.mixed_bricks(),
           accel.perm(),
-          accel.empty_radius(),
           accel.brick_dims(),
           {spec.dims[0], spec.dims[1], spec.dims[2]},
           accel.box_lo(),

@@ -126,10 +126,15 @@ class VisibilityAccel {
   const std::int32_t* perm() const { return m_perm.data(); }
   const std::array<int, 3>& brick_dims() const { return m_nb; }
   const Grid3<std::uint8_t>& near26() const { return m_near; }
-  /// Per brick: 0 for a non-empty brick, else d = min(Chebyshev distance in bricks to the
-  /// nearest non-empty brick, kMaxRadius + 1): every brick within d − 1 of it is empty.
-  const std::uint8_t* empty_radius() const { return m_radius.data(); }
-  static constexpr int kMaxRadius = 7;
+  /// Empty-space reach toward an octant: octant o has bit a set when rays move toward −a on
+  /// axis a (toward +a, or not at all, otherwise). Per brick b: 0 for a non-empty brick, else
+  /// the side r (at most kMaxReach) of the largest cube of bricks with corner b that extends
+  /// toward the octant and holds no object voxel: every brick b + (σ0·d0, σ1·d1, σ2·d2),
+  /// 0 <= d_a < r, σ_a = ±1 as o says, is empty or outside the grid. A ray that moves
+  /// monotonically toward o (every discrete ray does, per axis) stays empty until it leaves
+  /// that cube through one of its three far faces.
+  const std::uint8_t* empty_reach(int octant) const { return m_reach[octant].data(); }
+  static constexpr int kMaxReach = 255;
 
  private:
   void build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occupancy,
@@ -139,8 +144,8 @@ class VisibilityAccel {
   std::array<int, 3> m_nb{0, 0, 0};
   std::vector<std::uint32_t> m_bricks;  ///< kEmptyBrick, kFullBrick or kFirstSlot + slot
   std::vector<MixedBrick> m_mixed;
-  std::vector<std::int32_t> m_perm;    ///< brick-order number -> index in points
-  std::vector<std::uint8_t> m_radius;  ///< empty_radius()
+  std::vector<std::int32_t> m_perm;                  ///< brick-order number -> index in points
+  std::array<std::vector<std::uint8_t>, 8> m_reach;  ///< empty_reach()
   Coord m_lo{0, 0, 0}, m_hi{-1, -1, -1};
   Grid3<std::uint8_t> m_near;  ///< dilate26(objects), only with mixed_rays
 };
