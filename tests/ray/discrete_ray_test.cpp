@@ -436,6 +436,69 @@ TEST(DiscreteRay, TinyAndHugeComponentsAreExact) {
     EXPECT_TRUE(DiscreteRay(p, RayTarget::along(Vec3(1, 1e-17, 0.3)), d, o).is_exact());
 }
 
+TEST(DiscreteRay, PreparedPointTargetsGiveTheSameRays) {
+  // RayTarget::toward_point converts the point once (64-bit integers); a hand-built target
+  // (prepared = false) takes the general conversion. Every ray must be the same, including
+  // components equal to p's (u_b = 0), negligible ones (|u_b| < 2^-40·max|u|, dropped), exact
+  // and inexact conversions, and targets too fine or too large to prepare.
+  const Dims d{40, 33, 47};
+  std::uniform_real_distribution<double> x(-30.0, 80.0);
+  std::uniform_int_distribution<int> kind(0, 7);
+  int prepared = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Coord p = random_voxel(d);
+    Vec3 c(x(rng()), x(rng()), x(rng()));
+    for (int b = 0; b < 3; ++b) switch (kind(rng())) {
+        case 0:
+          c[b] = p[b];
+          break;  // u_b = 0
+        case 1:
+          c[b] = p[b] + std::ldexp(1.0, -45) * (b + 1);
+          break;  // negligible
+        case 2:
+          c[b] = std::round(c[b]) + 0.5;
+          break;  // half-integer
+        case 3:
+          c[b] = p[b] + std::ldexp(1.0, -38);
+          break;  // tiny, kept
+        case 4:
+          c[b] = std::ldexp(c[b], 20);
+          break;  // far
+        case 5:
+          c[b] = 1e-30;
+          break;  // too fine to prepare
+        default:
+          break;
+      }
+    if (n % 4 == 0) {
+      // One component at 0.75, 1 or 1.5 times 2^-40·max|u|: dropped, kept (the boundary), kept.
+      const int b = n % 3;
+      double amax = 0;
+      for (int a = 0; a < 3; ++a)
+        if (a != b) amax = std::max(amax, std::abs(c[a] - p[a]));
+      if (amax == 0) continue;
+      c[b] = p[b] + std::ldexp(amax, -40) * std::array{0.75, 1.0, 1.5}[(n / 4) % 3];
+    }
+    const RayTarget fast = RayTarget::toward_point(c);
+    const RayTarget slow{true, c, Vec3::Zero()};
+    ASSERT_FALSE(slow.prepared);
+    prepared += fast.prepared;
+    for (const RayOptions& o : {k26, k6, k6s}) {
+      SCOPED_TRACE(describe(p, slow) + " " + to_string(o));
+      ASSERT_EQ(walk(p, fast, d, o), walk(p, slow, d, o));
+      ASSERT_EQ(DiscreteRay(p, fast, d, o).is_exact(), DiscreteRay(p, slow, d, o).is_exact());
+      DiscreteRay a(p, fast, d, o), b(p, slow, d, o);
+      ASSERT_EQ(a.count_rest(), b.count_rest());
+    }
+  }
+  EXPECT_GT(prepared, 1000);
+  // A prepared target whose point was changed afterwards is not used stale.
+  RayTarget moved = RayTarget::toward_point(Vec3(3.25, 4, 5));
+  moved.point_is = Vec3(30.5, 20.25, 10);
+  const RayTarget fresh{true, moved.point_is, Vec3::Zero()};
+  EXPECT_EQ(walk({1, 2, 3}, moved, d, k6), walk({1, 2, 3}, fresh, d, k6));
+}
+
 TEST(DiscreteRay, RoundedConversionIsReported) {
   // u_y = −10 + 1e-20 needs ~130 bits: rounded, and the ray is still sane.
   const Dims d{20, 20, 20};

@@ -108,6 +108,36 @@ Converted convert(const double x[3], const int q[3], bool is_point) {
   return out;
 }
 
+/// convert() for a prepared point target (RayTarget::toward_point), in 64-bit integers; false
+/// when the ray needs the general conversion. Same result as convert() whenever it returns true:
+/// every |U_b| at scale S0 is below 2^63, so the long double differences of convert() are
+/// exact and its tests (zero, negligible components, the scale of the kept ones, E + S <= 116)
+/// are these integer tests.
+bool convert_prepared(const RayTarget& t, const int q[3], Converted& out) {
+  const int S0 = t.scale;
+  std::int64_t U[3];
+  std::uint64_t amax = 0;
+  for (int b = 0; b < 3; ++b) {
+    const std::uint64_t aq = static_cast<std::uint64_t>(q[b] < 0 ? -std::int64_t{q[b]} : q[b]);
+    if (std::bit_width(aq) + S0 > 61) return false;
+    U[b] = t.scaled[b] - static_cast<std::int64_t>(aq << S0) * (q[b] < 0 ? -1 : 1);
+    amax = std::max(amax, static_cast<std::uint64_t>(U[b] < 0 ? -U[b] : U[b]));
+  }
+  out.is_point = true;
+  if (amax == 0) return true;  // zero
+  out.zero = false;
+  bool keep[3];
+  int S = 0;
+  for (int b = 0; b < 3; ++b) {
+    const Wide a = U[b] < 0 ? -Wide(U[b]) : Wide(U[b]);
+    keep[b] = a != 0 && (a << 40) >= Wide(amax);  // |u_b| >= 2^-40·max|u|
+    if (keep[b]) S = std::max(S, t.neg_exp[b]);
+  }
+  for (int b = 0; b < 3; ++b) out.U[b] = keep[b] ? Wide(U[b] >> (S0 - S)) : 0;  // exact
+  out.S = S;
+  return true;
+}
+
 Wide wabs(Wide x) {
   return x < 0 ? -x : x;
 }
@@ -139,6 +169,28 @@ std::string vec_text(const Vec3& v) {
 
 }  // namespace
 
+RayTarget RayTarget::toward_point(const Vec3& c_is) {
+  RayTarget t{true, c_is, Vec3::Zero()};
+  if (!finite3(c_is)) return t;  // the ray's constructor reports it
+  Dyadic d[3];
+  int S0 = 0;
+  for (int b = 0; b < 3; ++b) {
+    d[b] = decompose(c_is[b]);
+    t.neg_exp[b] = c_is[b] != 0.0 ? -d[b].e : INT_MIN;
+    S0 = std::max(S0, t.neg_exp[b]);
+  }
+  if (S0 > 61) return t;
+  for (int b = 0; b < 3; ++b) {
+    const std::uint64_t am = static_cast<std::uint64_t>(d[b].m < 0 ? -d[b].m : d[b].m);
+    if (std::bit_width(am) + d[b].e + S0 > 61) return t;
+    t.scaled[b] = d[b].m * (std::int64_t{1} << (d[b].e + S0));
+  }
+  t.prepared = true;
+  t.scale = S0;
+  t.prepared_point = c_is;
+  return t;
+}
+
 DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int, 3>& dims,
                          const RayOptions& options, const Grid3<std::uint8_t>* near) {
   double x[3];
@@ -160,7 +212,10 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
   for (int b = 0; b < 3; ++b) m_dims[b] = dims[b], m_v[b] = p[b];
   const GridSpec box{dims};
   if (!box.contains(p)) return;  // Done: p outside the grid
-  const Converted c = convert(x, q, target.is_point);
+  Converted c;
+  const bool prepared = target.is_point && target.prepared &&
+                        target.prepared_point == target.point_is && convert_prepared(target, q, c);
+  if (!prepared) c = convert(x, q, target.is_point);
   if (c.zero) return;  // point target at p
   m_exact = c.exact;
 

@@ -81,7 +81,16 @@ struct RayTarget {
   bool is_point = false;
   Vec3 point_is = Vec3::Zero();
   Vec3 direction = Vec3::Zero();
-  static RayTarget toward_point(const Vec3& c_is) { return {true, c_is, Vec3::Zero()}; }
+  /// Set by toward_point (perspective: every ray of a view goes to the same point): the
+  /// point's exact integer form X_b = point_is_b·2^scale, kept when |X_b| < 2^62, so that a ray
+  /// toward it needs no floating-point conversion. Used only while `prepared_point` still
+  /// equals point_is; same rays either way, only the set-up is faster.
+  bool prepared = false;
+  int scale = 0;
+  std::int64_t scaled[3] = {0, 0, 0};
+  int neg_exp[3] = {0, 0, 0};  ///< −(exponent of point_is_b's odd significand); INT_MIN for 0
+  Vec3 prepared_point = Vec3::Zero();
+  static RayTarget toward_point(const Vec3& c_is);
   static RayTarget along(const Vec3& dir) { return {false, Vec3::Zero(), dir}; }
 };
 
@@ -151,7 +160,7 @@ class DiscreteRay {
   int m_rem0[3] = {0, 0, 0};  // 6: m_rem at construction (crossings made = m_rem0 − m_rem)
   Wide m_A[3] = {0, 0, 0};    // 6: |U_b|
   Wide m_e[3] = {0, 0, 0};    // 6: (2n_i+1)|U_j| − (2n_j+1)|U_i| for (i,j) = xy, xz, yz
-  Wide m_de[3][3] = {};       // 6: change of m_e when axis m steps
+  Wide m_de[3][3];  // 6: change of m_e when axis m steps (set by the constructor for 6 and Mixed)
   // 26-line (26 and Mixed): driving axis, minor axes, Bresenham error terms.
   int m_a = 0, m_b[2] = {1, 2};
   int m_t = 0, m_t_last = 0;  // current slice; 26: last slice, Mixed: last 26-step slice
@@ -164,7 +173,7 @@ class DiscreteRay {
   const std::uint8_t* m_near = nullptr;
   std::ptrdiff_t m_stride[3] = {1, 0, 0};
   int m_free_at[3] = {0, 0, 0};
-  Coord m_pending[7] = {};
+  Coord m_pending[7];  // supercover block voxels (m_npending of them are valid)
 };
 
 /// Range adaptor: `for (Coord q : ray_voxels(p, target, dims, options)) ...`.
