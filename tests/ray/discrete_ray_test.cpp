@@ -381,6 +381,34 @@ TEST(DiscreteRay, RandomDirectionsMatchOracles) {
   }
 }
 
+TEST(DiscreteRay, BothStateWidthsMatchOracles) {
+  // The walk keeps its terms in 64 bits when every |U_b| < 2^59 and in 128 bits otherwise;
+  // both are checked against the exact oracles: centres and directions whose components
+  // differ widely in magnitude (fine fractional bits on one axis make U wide), ties included.
+  std::uniform_real_distribution<double> x(-6.0, 18.0);
+  std::uniform_int_distribution<int> fine(0, 40);
+  int wide = 0, narrow = 0;
+  for (int n = 0; n < 1200; ++n) {
+    const Coord p = random_voxel(kDims);
+    RayTarget t;
+    if (n % 2) {
+      Vec3 c(dyadic(-4, 16, n % 3), dyadic(-4, 14, 1), x(rng()));
+      c[n % 3] = std::round(c[n % 3]) + std::ldexp(1.0, -fine(rng()) - 10);  // fine bits
+      t = RayTarget::toward_point(c);
+    } else {
+      Vec3 d = random_unit();
+      d[n % 3] = std::ldexp(d[n % 3], -fine(rng()) / 2);  // one small component
+      t = RayTarget::along(d);
+    }
+    for (const RayOptions& o : {k26, k6, k6s})
+      (DiscreteRay(p, t, kDims, o).uses_64bit_state() ? narrow : wide)++;
+    check_ray(p, t, kDims);
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(wide, 600);
+  EXPECT_GT(narrow, 600);
+}
+
 TEST(DiscreteRay, SmallIntegerDirectionsWithTiesMatchOracles) {
   // Directions like (1,1,0), (1,1,1), (2,1,0), (2,1,-1), (3,-2,1): many edge/corner ties.
   for (int dx = -3; dx <= 3; ++dx)

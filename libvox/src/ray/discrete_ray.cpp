@@ -54,13 +54,7 @@ int bits_of(long double x) {
   return e;
 }
 
-struct Converted {
-  Wide U[3] = {0, 0, 0};
-  int S = 0;  // u = U / 2^S (point targets: S >= 0)
-  bool exact = true;
-  bool is_point = false;
-  bool zero = true;
-};
+using Converted = detail::RayConversion;
 
 /// u_b = x_b − q_b exactly as integers U_b = u_b·2^S (see the header: negligible components
 /// are dropped, and a point target needing more than kMaxBits bits is rounded).
@@ -209,14 +203,37 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
   if (mixed && (near->spec().dims != dims))
     throw InvalidInput("discrete ray: the near mask's dims differ from the grid's");
 
-  for (int b = 0; b < 3; ++b) m_dims[b] = dims[b], m_v[b] = p[b];
   const GridSpec box{dims};
-  if (!box.contains(p)) return;  // Done: p outside the grid
+  if (!box.contains(p)) {  // an empty ray
+    m_u.n.init(p, dims, options, near, nullptr);
+    return;
+  }
   Converted c;
   const bool prepared = target.is_point && target.prepared &&
                         target.prepared_point == target.point_is && convert_prepared(target, q, c);
   if (!prepared) c = convert(x, q, target.is_point);
-  if (c.zero) return;  // point target at p
+  if (c.zero) {  // point target at p: an empty ray
+    m_u.n.init(p, dims, options, near, nullptr);
+    return;
+  }
+  // 64-bit state when every |U_b| < 2^59 (see detail::RayWalk), 128-bit otherwise.
+  const Wide narrow = Wide(1) << 59;
+  m_narrow = wabs(c.U[0]) < narrow && wabs(c.U[1]) < narrow && wabs(c.U[2]) < narrow;
+  if (m_narrow) {
+    m_u.n.init(p, dims, options, near, &c);
+  } else {
+    new (&m_u.w) detail::RayWalk<Wide>();
+    m_u.w.init(p, dims, options, near, &c);
+  }
+}
+
+template <class Int>
+void detail::RayWalk<Int>::init(Coord p, const std::array<int, 3>& dims, const RayOptions& options,
+                                const Grid3<std::uint8_t>* near, const RayConversion* cp) {
+  for (int b = 0; b < 3; ++b) m_dims[b] = dims[b], m_v[b] = p[b];
+  if (!cp) return;  // Done
+  const RayConversion& c = *cp;
+  const bool mixed = options.model == RayModel::Mixed && near != nullptr;
   m_exact = c.exact;
 
   Wide A[3];
@@ -294,7 +311,8 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
   }
 }
 
-void DiscreteRay::make_infinite(int m) {
+template <class Int>
+void detail::RayWalk<Int>::make_infinite(int m) {
   // Axis m has no crossing left inside the segment: make every comparison prefer the other
   // axis (as if τ_m = ∞) and freeze the terms that involve it.
   switch (m) {
@@ -314,12 +332,14 @@ void DiscreteRay::make_infinite(int m) {
   }
 }
 
-inline int DiscreteRay::choose() const {
+template <class Int>
+inline int detail::RayWalk<Int>::choose() const {
   // Smallest next crossing parameter; ties to the lowest axis (FixedAxisOrder).
   return (m_e[0] <= 0 && m_e[1] <= 0) ? 0 : (m_e[2] <= 0 ? 1 : 2);
 }
 
-inline void DiscreteRay::step6(int m) {
+template <class Int>
+inline void detail::RayWalk<Int>::step6(int m) {
   m_v[m] += m_s[m];
   --m_rem[m];
   m_e[0] += m_de[m][0];
@@ -329,7 +349,8 @@ inline void DiscreteRay::step6(int m) {
     make_infinite(m);
 }
 
-int DiscreteRay::tie_block(int m) {
+template <class Int>
+int detail::RayWalk<Int>::tie_block(int m) {
   int mask = 1 << m;
   if (m == 0) {
     if (m_e[0] == 0) mask |= 2;
@@ -360,7 +381,8 @@ int DiscreteRay::tie_block(int m) {
   return mask;
 }
 
-bool DiscreteRay::pop_pending(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::pop_pending(Coord& out) {
   out = m_pending[m_ipending++];
   if (m_ipending == m_npending) {
     m_ipending = m_npending = 0;
@@ -369,7 +391,8 @@ bool DiscreteRay::pop_pending(Coord& out) {
   return true;
 }
 
-bool DiscreteRay::next26(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::next26(Coord& out) {
   if (m_t == m_t_last) {
     const Coord cur{m_v[0], m_v[1], m_v[2]};
     m_mode = Mode::Done;
@@ -384,10 +407,10 @@ bool DiscreteRay::next26(Coord& out) {
   m_v[m_a] += m_s[m_a];
   for (int i = 0; i < 2; ++i) {
     // Branch-free: whether a minor axis steps is data dependent (frequency |u_b|/|u_a|).
-    const Wide r = m_r[i] + m_w[i];
+    const Int r = m_r[i] + m_w[i];
     const bool fire = r >= 0;
     m_v[m_b[i]] += fire ? m_s[m_b[i]] : 0;
-    m_r[i] = r - (fire ? m_two_a : Wide(0));
+    m_r[i] = r - (fire ? m_two_a : Int(0));
   }
   if (static_cast<unsigned>(m_v[0]) >= static_cast<unsigned>(m_dims[0]) ||
       static_cast<unsigned>(m_v[1]) >= static_cast<unsigned>(m_dims[1]) ||
@@ -399,7 +422,8 @@ bool DiscreteRay::next26(Coord& out) {
   return true;
 }
 
-bool DiscreteRay::next6(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::next6(Coord& out) {
   const int m = choose();
   if (m_rem[m] == 0) {
     m_mode = Mode::Done;
@@ -410,7 +434,8 @@ bool DiscreteRay::next6(Coord& out) {
   return true;
 }
 
-bool DiscreteRay::next6s(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::next6s(Coord& out) {
   if (m_npending) return pop_pending(out);
   const int m = choose();
   // A tie may list block voxels inside the grid even when axis m leaves it.
@@ -430,17 +455,19 @@ bool DiscreteRay::next6s(Coord& out) {
   return pop_pending(out);
 }
 
-void DiscreteRay::advance_line() {
+template <class Int>
+void detail::RayWalk<Int>::advance_line() {
   ++m_t;
   for (int i = 0; i < 2; ++i) {
-    const Wide r = m_r[i] + m_w[i];
+    const Int r = m_r[i] + m_w[i];
     const bool fire = r >= 0;
     m_line[i] += fire ? m_s[m_b[i]] : 0;
-    m_r[i] = r - (fire ? m_two_a : Wide(0));
+    m_r[i] = r - (fire ? m_two_a : Int(0));
   }
 }
 
-bool DiscreteRay::box_empty(const int lo_in[3], const int hi_in[3]) const {
+template <class Int>
+bool detail::RayWalk<Int>::box_empty(const int lo_in[3], const int hi_in[3]) const {
   int lo[3], hi[3];
   for (int b = 0; b < 3; ++b) {
     lo[b] = std::max(lo_in[b], 0);
@@ -456,7 +483,8 @@ bool DiscreteRay::box_empty(const int lo_in[3], const int hi_in[3]) const {
   return acc == 0;
 }
 
-bool DiscreteRay::block_free() {
+template <class Int>
+bool detail::RayWalk<Int>::block_free() {
   if (m_near_dilated) return m_near[m_v[0] + m_v[1] * m_stride[1] + m_v[2] * m_stride[2]] == 0;
   int lo[3], hi[3];
   if (m_free_valid) {
@@ -488,7 +516,8 @@ bool DiscreteRay::block_free() {
   return m_free_valid;
 }
 
-bool DiscreteRay::next_mixed(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::next_mixed(Coord& out) {
   if (m_npending) return pop_pending(out);
   if (m_t < m_t_last && m_v[m_b[0]] == m_line[0] && m_v[m_b[1]] == m_line[1] && block_free()) {
     // 26-step from L(t) to L(t+1): its crossings lie in [τ_t, τ_t+1), at most one per axis.
@@ -525,7 +554,8 @@ bool DiscreteRay::next_mixed(Coord& out) {
   return true;
 }
 
-bool DiscreteRay::next(Coord& out) {
+template <class Int>
+bool detail::RayWalk<Int>::next(Coord& out) {
   switch (m_mode) {
     case Mode::Line26:
       return next26(out);
@@ -541,7 +571,8 @@ bool DiscreteRay::next(Coord& out) {
   return false;
 }
 
-std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
+template <class Int>
+std::int32_t detail::RayWalk<Int>::jump_within(const int lo[3], const int hi[3]) {
   if (m_mode != Mode::Walk6) return skip_within(lo, hi);
   const Wide big = Wide(1) << 90;  // (2N+1)·|U| below stays < 2^123
   if (m_A[0] >= big || m_A[1] >= big || m_A[2] >= big) return skip_within(lo, hi);
@@ -626,7 +657,8 @@ std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
   return total;
 }
 
-std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
+template <class Int>
+std::int32_t detail::RayWalk<Int>::skip_within(const int lo[3], const int hi[3]) {
   std::int32_t n = 0;
   if (m_mode == Mode::Walk6) {
     for (;;) {
@@ -655,7 +687,7 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
         }
         return n;  // next() appends the final voxel (outside the box) or ends
       }
-      const Wide r0 = m_r[0] + m_w[0], r1 = m_r[1] + m_w[1];
+      const Int r0 = m_r[0] + m_w[0], r1 = m_r[1] + m_w[1];
       const bool f0 = r0 >= 0, f1 = r1 >= 0;
       const int va = m_v[a] + m_s[a];
       const int v0 = m_v[b0] + (f0 ? m_s[b0] : 0);
@@ -670,8 +702,8 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
       m_v[a] = va;
       m_v[b0] = v0;
       m_v[b1] = v1;
-      m_r[0] = r0 - (f0 ? m_two_a : Wide(0));
-      m_r[1] = r1 - (f1 ? m_two_a : Wide(0));
+      m_r[0] = r0 - (f0 ? m_two_a : Int(0));
+      m_r[1] = r1 - (f1 ? m_two_a : Int(0));
       ++n;
       if (jumped || m_two_a >= (Wide(1) << 91)) continue;  // (products below stay < 2^123)
       // The slice just committed lies in the box; the following ones stay in it (and in the
@@ -703,7 +735,8 @@ std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
   return n;
 }
 
-std::int32_t DiscreteRay::count_rest() {
+template <class Int>
+std::int32_t detail::RayWalk<Int>::count_rest() {
   std::int32_t n = 0;
   Coord q;
   if (m_mode == Mode::Walk6 || m_mode == Mode::Line26) {
@@ -715,6 +748,9 @@ std::int32_t DiscreteRay::count_rest() {
   while (next(q)) ++n;
   return n;
 }
+
+template class detail::RayWalk<std::int64_t>;
+template class detail::RayWalk<detail::RayWide>;
 
 RayOptions parse_ray_options(const std::string& text) {
   if (text == "26") return {RayModel::TwentySix, TiePolicy::FixedAxisOrder};
