@@ -29,7 +29,6 @@ namespace {
 using detail::NbMask;
 
 constexpr std::uint8_t kInO = 1, kInS = 2, kInI = 4;
-constexpr std::uint8_t kOnBoxBoundary = 8;  ///< outermost layer of the box (never in O)
 
 std::string coord_str(Coord c) {
   return "(" + std::to_string(c.i) + "," + std::to_string(c.j) + "," + std::to_string(c.k) + ")";
@@ -126,11 +125,6 @@ Box make_box(const ClassifiedScene& cs, ObjectId object, bool serial) {
         const Coord q = c - box.base;
         box.flags[box.idx(q.i, q.j, q.k)] = kInO | (l == Label::Surface ? kInS : kInI);
       }
-  for (int k = 0; k < box.nz; ++k)
-    for (int j = 0; j < box.ny; ++j)
-      for (int i = 0; i < box.nx; ++i)
-        if (i == 0 || j == 0 || k == 0 || i == box.nx - 1 || j == box.ny - 1 || k == box.nz - 1)
-          box.flags[box.idx(i, j, k)] |= kOnBoxBoundary;
   for (std::size_t id = 0; id < box.flags.size(); ++id)
     if (box.flags[id] & kInS) box.surface.push_back(id);
   for (int dz = -1; dz <= 1; ++dz)
@@ -171,42 +165,107 @@ CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8
   return make_result(std::move(name), ok.size(), failed, std::move(examples), std::move(detail));
 }
 
-/// α-components of the box voxels with (flags & mask) == want; label −1 elsewhere.
+/// α-components of the box voxels with (flags & mask) == want; label −1 elsewhere. Components
+/// are numbered in the order of their first voxel (ascending local index, i.e. linear order).
+/// Runs of such voxels along x are found per row in parallel; runs of neighbouring rows that
+/// are α-adjacent are joined by union-find (rows (j, k) and (j', k') with |j − j'|, |k − k'| <= 1:
+/// 6 needs one of them equal and overlapping x ranges, 26 ranges within one voxel); then
+/// every run's voxels get its component's number, in parallel. Linear in the box voxels plus
+/// the runs, and the only serial part is the union over runs.
 int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Connectivity alpha,
                      std::vector<std::int32_t>& label) {
-  const int n = neighbour_count(alpha);
-  std::array<std::ptrdiff_t, 26> delta{};
-  for (int q = 0; q < n; ++q) {
-    const Coord o = kOffsets26[q];
-    delta[q] = box.nb_delta[detail::nb_bit(o.i, o.j, o.k)];
-  }
-  label.assign(box.flags.size(), -1);
-  std::vector<std::size_t> stack;
-  int comps = 0;
-  auto visit = [&](std::size_t nid, int comp) {
-    if (label[nid] >= 0 || (box.flags[nid] & mask) != want) return;
-    label[nid] = comp;
-    stack.push_back(nid);
+  struct Run {
+    int i0, i1;  // [i0, i1)
   };
-  for (std::size_t seed = 0; seed < box.flags.size(); ++seed) {
-    if (label[seed] >= 0 || (box.flags[seed] & mask) != want) continue;
-    label[seed] = comps;
-    stack.push_back(seed);
-    while (!stack.empty()) {
-      const std::size_t cur = stack.back();
-      stack.pop_back();
-      if (box.flags[cur] & kOnBoxBoundary) {  // neighbours may leave the box: check them
-        const Coord c = box.local(cur);
-        for (int q = 0; q < n; ++q) {
-          const Coord d = c + kOffsets26[q];
-          if (box.contains(d)) visit(box.idx(d.i, d.j, d.k), comps);
+  const int nx = box.nx, ny = box.ny, nz = box.nz;
+  const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  auto row_of = [&](int j, int k) {
+    return static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k);
+  };
+  // 1. Runs per row, collected per slice in parallel, then placed in row order.
+  std::vector<std::vector<Run>> slice_runs(static_cast<std::size_t>(nz));
+  std::vector<std::size_t> row_start(rows + 1, 0);
+  tbb::parallel_for(0, nz, [&](int k) {
+    auto& out = slice_runs[static_cast<std::size_t>(k)];
+    for (int j = 0; j < ny; ++j) {
+      const std::uint8_t* f = box.flags.data() + box.idx(0, j, k);
+      std::size_t n = 0;
+      for (int i = 0; i < nx;) {
+        if ((f[i] & mask) != want) {
+          ++i;
+          continue;
         }
-      } else {
-        for (int q = 0; q < n; ++q) visit(cur + delta[q], comps);
+        const int i0 = i;
+        while (i < nx && (f[i] & mask) == want) ++i;
+        out.push_back({i0, i});
+        ++n;
+      }
+      row_start[row_of(j, k) + 1] = n;
+    }
+  });
+  for (std::size_t r = 0; r < rows; ++r) row_start[r + 1] += row_start[r];
+  std::vector<Run> runs(row_start[rows]);
+  tbb::parallel_for(0, nz, [&](int k) {
+    const auto& in = slice_runs[static_cast<std::size_t>(k)];
+    std::copy(in.begin(), in.end(),
+              runs.begin() + static_cast<std::ptrdiff_t>(row_start[row_of(0, k)]));
+  });
+  slice_runs.clear();
+  // 2. Union-find over runs; the root is the smallest run index (the first run in order).
+  std::vector<std::uint32_t> parent(runs.size());
+  for (std::size_t r = 0; r < parent.size(); ++r) parent[r] = static_cast<std::uint32_t>(r);
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  auto unite = [&](std::uint32_t x, std::uint32_t y) {
+    x = find(x);
+    y = find(y);
+    if (x == y) return;
+    if (x < y) std::swap(x, y);
+    parent[x] = y;
+  };
+  const bool six = alpha == Connectivity::Six;
+  const int slack = six ? 0 : 1;  // 26: x ranges may be one voxel apart
+  // Earlier neighbour rows (dj, dk): 6: (−1, 0), (0, −1); 26: also (−1, −1), (1, −1).
+  const int nbr[4][2] = {{-1, 0}, {0, -1}, {-1, -1}, {1, -1}};
+  const int nnbr = six ? 2 : 4;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t r = row_of(j, k);
+      for (int t = 0; t < nnbr; ++t) {
+        const int j2 = j + nbr[t][0], k2 = k + nbr[t][1];
+        if (j2 < 0 || j2 >= ny || k2 < 0) continue;
+        const std::size_t r2 = row_of(j2, k2);
+        // Merge-walk the two sorted run lists; the run that ends first is done.
+        std::size_t a = row_start[r], b = row_start[r2];
+        const std::size_t ae = row_start[r + 1], be = row_start[r2 + 1];
+        while (a < ae && b < be) {
+          if (runs[a].i0 < runs[b].i1 + slack && runs[b].i0 < runs[a].i1 + slack)
+            unite(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
+          if (runs[a].i1 < runs[b].i1)
+            ++a;
+          else
+            ++b;
+        }
       }
     }
-    ++comps;
+  // 3. Component numbers in the order of each component's first run, then the labels.
+  std::vector<std::int32_t> comp(runs.size());
+  int comps = 0;
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(r));
+    comp[r] = root == r ? comps++ : comp[root];
   }
+  label.assign(box.flags.size(), -1);
+  tbb::parallel_for(0, nz, [&](int k) {
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t r = row_of(j, k);
+      std::int32_t* row = label.data() + box.idx(0, j, k);
+      for (std::size_t n = row_start[r]; n < row_start[r + 1]; ++n)
+        std::fill(row + runs[n].i0, row + runs[n].i1, comp[n]);
+    }
+  });
   return comps;
 }
 
