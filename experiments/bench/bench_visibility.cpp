@@ -9,6 +9,8 @@
 // steps of every ray, identical in both paths) divided by the fast path's time.
 // BM_VisAccelBuild times the structure's construction (once per scene, not per view), and
 // BM_VisibilityHalfspace compute_visibility(ClassifiedScene) (build + query) as callers see it.
+// BM_VisCriterion: the fast path per criterion (strict, tangent, halfspace, skip:2) and per
+// ray model (26, 6, 6s), orthographic and perspective, at 256^3.
 // Scene set-up (rasterization, classification, normals, mesh reference) is done once per
 // resolution and not timed.
 
@@ -187,6 +189,30 @@ BENCHMARK(BM_VisibilityHalfspace)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+
+// Args: resolution, criterion (0 strict, 1 tangent, 2 halfspace, 3 skip:2), rays (0: 26,
+// 1: 6, 2: 6s), perspective (0/1).
+void BM_VisCriterion(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  const char* const criteria[] = {"strict", "tangent", "halfspace", "skip:2"};
+  const char* const rays[] = {"26", "6", "6s"};
+  vox::VisibilityOptions opt;
+  opt.criterion = vox::Criterion::parse(criteria[state.range(1)]);
+  opt.rays = vox::parse_ray_options(rays[state.range(2)]);
+  const auto cam = camera(p, state.range(3) != 0);
+  std::vector<vox::PointVisibility> res;
+  for (auto _ : state) {
+    res = vox::compute_visibility(*p.accel, p.points, p.normals, cam, opt);
+    benchmark::DoNotOptimize(res.data());
+  }
+  count(state, res, p);
+  state.SetLabel(std::string(criteria[state.range(1)]) + ", " + rays[state.range(2)] + "-rays " +
+                 (state.range(3) ? "perspective" : "orthographic"));
+}
+BENCHMARK(BM_VisCriterion)
+    ->ArgsProduct({{256}, {0, 1, 2, 3}, {0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_NormalsTwoSpheres(benchmark::State& state) {
   const auto& p = two_spheres(static_cast<int>(state.range(0)));
