@@ -12,6 +12,7 @@
 #include <climits>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -173,7 +174,7 @@ CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8
 /// every run's voxels get its component's number, in parallel. Linear in the box voxels plus
 /// the runs, and the only serial part is the union over runs.
 int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Connectivity alpha,
-                     std::vector<std::int32_t>& label) {
+                     std::unique_ptr<std::int32_t[]>& label) {
   struct Run {
     int i0, i1;  // [i0, i1)
   };
@@ -257,29 +258,36 @@ int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Conne
     const std::uint32_t root = find(static_cast<std::uint32_t>(r));
     comp[r] = root == r ? comps++ : comp[root];
   }
-  label.assign(box.flags.size(), -1);
+  // Not value-initialised: every entry is written below, row by row in parallel (a serial
+  // fill of this box-sized array and its page faults cost more than the labelling).
+  label.reset(new std::int32_t[box.flags.size()]);
   tbb::parallel_for(0, nz, [&](int k) {
     for (int j = 0; j < ny; ++j) {
       const std::size_t r = row_of(j, k);
-      std::int32_t* row = label.data() + box.idx(0, j, k);
-      for (std::size_t n = row_start[r]; n < row_start[r + 1]; ++n)
+      std::int32_t* row = label.get() + box.idx(0, j, k);
+      int i = 0;
+      for (std::size_t n = row_start[r]; n < row_start[r + 1]; ++n) {
+        std::fill(row + i, row + runs[n].i0, -1);
         std::fill(row + runs[n].i0, row + runs[n].i1, comp[n]);
+        i = runs[n].i1;
+      }
+      std::fill(row + i, row + nx, -1);
     }
   });
   return comps;
 }
 
 CheckResult check_o6_connected(const Box& box, std::size_t max_examples) {
-  std::vector<std::int32_t> label;
+  std::unique_ptr<std::int32_t[]> label;
   const int comps = label_components(box, kInO, kInO, Connectivity::Six, label);
   std::vector<std::size_t> sizes(comps, 0);
-  for (std::int32_t l : label)
-    if (l >= 0) ++sizes[l];
+  for (std::size_t id = 0; id < box.flags.size(); ++id)
+    if (label[id] >= 0) ++sizes[label[id]];
   // Failing voxels: those outside the largest component (the earliest one on ties).
   const int largest =
       static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
   std::vector<Coord> examples;
-  for (std::size_t id = 0; id < label.size() && examples.size() < max_examples; ++id)
+  for (std::size_t id = 0; id < box.flags.size() && examples.size() < max_examples; ++id)
     if (label[id] >= 0 && label[id] != largest) examples.push_back(box.global(id));
   CheckResult r =
       make_result("o6_connected", box.object_voxels, box.object_voxels - sizes[largest],
@@ -292,7 +300,7 @@ CheckResult check_o6_connected(const Box& box, std::size_t max_examples) {
 /// Z^3 − S other than two (with exactly two components: not adjacent to both). pass iff there
 /// are exactly two components and no point fails.
 CheckResult check_separating(const Box& box, Connectivity alpha, std::size_t max_examples) {
-  std::vector<std::int32_t> label;
+  std::unique_ptr<std::int32_t[]> label;
   const int comps = label_components(box, kInS, 0, alpha, label);
   const int n = neighbour_count(alpha);
   std::array<std::ptrdiff_t, 26> delta{};
