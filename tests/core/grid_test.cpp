@@ -25,9 +25,12 @@ TEST(Offsets, NestedNeighbourhoodsHaveExpectedSizes) {
   for (int n = 0; n < 26; ++n) {
     const Coord c = kOffsets26[n];
     const int l1 = std::abs(c.i) + std::abs(c.j) + std::abs(c.k);
-    if (n < 6) EXPECT_EQ(l1, 1);
-    else if (n < 18) EXPECT_EQ(l1, 2);
-    else EXPECT_EQ(l1, 3);
+    if (n < 6)
+      EXPECT_EQ(l1, 1);
+    else if (n < 18)
+      EXPECT_EQ(l1, 2);
+    else
+      EXPECT_EQ(l1, 3);
     six += adjacent({0, 0, 0}, c, Connectivity::Six);
     eighteen += adjacent({0, 0, 0}, c, Connectivity::Eighteen);
     EXPECT_TRUE(adjacent({0, 0, 0}, c, Connectivity::TwentySix));

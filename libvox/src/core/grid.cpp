@@ -11,14 +11,34 @@ namespace vox {
 
 const std::array<Coord, 26> kOffsets26 = {{
     // 6-neighbours
-    {-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1},
+    {-1, 0, 0},
+    {1, 0, 0},
+    {0, -1, 0},
+    {0, 1, 0},
+    {0, 0, -1},
+    {0, 0, 1},
     // remaining 18-neighbours (edge neighbours)
-    {-1, -1, 0}, {1, -1, 0}, {-1, 1, 0}, {1, 1, 0},
-    {-1, 0, -1}, {1, 0, -1}, {-1, 0, 1}, {1, 0, 1},
-    {0, -1, -1}, {0, 1, -1}, {0, -1, 1}, {0, 1, 1},
+    {-1, -1, 0},
+    {1, -1, 0},
+    {-1, 1, 0},
+    {1, 1, 0},
+    {-1, 0, -1},
+    {1, 0, -1},
+    {-1, 0, 1},
+    {1, 0, 1},
+    {0, -1, -1},
+    {0, 1, -1},
+    {0, -1, 1},
+    {0, 1, 1},
     // corner neighbours
-    {-1, -1, -1}, {1, -1, -1}, {-1, 1, -1}, {1, 1, -1},
-    {-1, -1, 1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1},
+    {-1, -1, -1},
+    {1, -1, -1},
+    {-1, 1, -1},
+    {1, 1, -1},
+    {-1, -1, 1},
+    {1, -1, 1},
+    {-1, 1, 1},
+    {1, 1, 1},
 }};
 
 bool adjacent(Coord a, Coord b, Connectivity alpha) {
@@ -26,9 +46,12 @@ bool adjacent(Coord a, Coord b, Connectivity alpha) {
   if (std::max({di, dj, dk}) != 1) return false;
   const int l1 = di + dj + dk;
   switch (alpha) {
-    case Connectivity::Six: return l1 == 1;
-    case Connectivity::Eighteen: return l1 <= 2;
-    case Connectivity::TwentySix: return true;
+    case Connectivity::Six:
+      return l1 == 1;
+    case Connectivity::Eighteen:
+      return l1 <= 2;
+    case Connectivity::TwentySix:
+      return true;
   }
   return false;
 }

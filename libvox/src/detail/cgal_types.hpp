@@ -30,7 +30,9 @@ using TrianglePrimitive = CGAL::AABB_triangle_primitive<K, TriangleList::const_i
 using TriangleTraits = CGAL::AABB_traits<K, TrianglePrimitive>;
 using TriangleTree = CGAL::AABB_tree<TriangleTraits>;
 
-inline Point3 to_point(const Eigen::Vector3d& v) { return Point3(v.x(), v.y(), v.z()); }
+inline Point3 to_point(const Eigen::Vector3d& v) {
+  return Point3(v.x(), v.y(), v.z());
+}
 
 /// Triangles of a mesh, face order preserved (index f ↔ F.row(f)).
 inline TriangleList to_triangles(const TriangleMesh& m) {

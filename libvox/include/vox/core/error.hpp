@@ -30,9 +30,9 @@ class IoError : public Error {
 }  // namespace vox
 
 /// Internal invariant check, always on (cheap checks only; never used for input validation).
-#define VOX_ASSERT(cond)                                                                     \
-  do {                                                                                       \
-    if (!(cond))                                                                             \
-      throw ::vox::Error(std::string("internal error: assertion failed: " #cond " at ") +  \
-                         __FILE__ + ":" + std::to_string(__LINE__));                         \
+#define VOX_ASSERT(cond)                                                                  \
+  do {                                                                                    \
+    if (!(cond))                                                                          \
+      throw ::vox::Error(std::string("internal error: assertion failed: " #cond " at ") + \
+                         __FILE__ + ":" + std::to_string(__LINE__));                      \
   } while (0)

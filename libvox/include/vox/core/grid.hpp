@@ -41,7 +41,9 @@ enum class Connectivity : int { Six = 6, Eighteen = 18, TwentySix = 26 };
 /// Offsets of the 6, 18 and 26 neighbours (N*_6 ⊂ N*_18 ⊂ N*_26: the first 6 entries of
 /// `kOffsets26` are the 6-neighbours, the first 18 the 18-neighbours).
 extern const std::array<Coord, 26> kOffsets26;
-inline constexpr int neighbour_count(Connectivity c) { return static_cast<int>(c); }
+inline constexpr int neighbour_count(Connectivity c) {
+  return static_cast<int>(c);
+}
 
 /// True iff a and b are distinct and α-adjacent (α = 6: differ by 1 in one coordinate;
 /// 18: at most two coordinates differ by 1; 26: all coordinates differ by at most 1).

@@ -16,7 +16,7 @@ enum class Label : std::uint8_t { Empty = 0, Surface = 1, Inside = 2 };
 
 struct ObjectInfo {
   ObjectId id = 0;
-  std::string name;     ///< e.g. the mesh file and component number
+  std::string name;  ///< e.g. the mesh file and component number
   std::size_t voxels = 0;
 };
 

@@ -46,17 +46,17 @@ void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
 /// What is wrong (or right) with a mesh. Counts are exact.
 struct MeshReport {
   std::size_t vertices = 0, faces = 0;
-  std::size_t nonfinite_vertices = 0;     ///< vertices with a NaN or infinite coordinate
-  std::size_t degenerate_faces = 0;       ///< repeated index or zero area (collinear corners)
-  std::size_t boundary_edges = 0;         ///< undirected edges used by exactly one face
-  std::size_t nonmanifold_edges = 0;      ///< undirected edges used by more than two faces
-  std::size_t nonmanifold_vertices = 0;   ///< vertices whose link has more than one fan
-  std::size_t inconsistent_edges = 0;     ///< 2-face edges used twice in the same direction
-  std::size_t duplicate_faces = 0;        ///< faces with the same vertex set as an earlier one
-  std::size_t components = 0;             ///< connected components (by shared vertices)
-  std::size_t self_intersections = 0;     ///< intersecting face pairs (CGAL PMP); 0 if skipped
+  std::size_t nonfinite_vertices = 0;    ///< vertices with a NaN or infinite coordinate
+  std::size_t degenerate_faces = 0;      ///< repeated index or zero area (collinear corners)
+  std::size_t boundary_edges = 0;        ///< undirected edges used by exactly one face
+  std::size_t nonmanifold_edges = 0;     ///< undirected edges used by more than two faces
+  std::size_t nonmanifold_vertices = 0;  ///< vertices whose link has more than one fan
+  std::size_t inconsistent_edges = 0;    ///< 2-face edges used twice in the same direction
+  std::size_t duplicate_faces = 0;       ///< faces with the same vertex set as an earlier one
+  std::size_t components = 0;            ///< connected components (by shared vertices)
+  std::size_t self_intersections = 0;    ///< intersecting face pairs (CGAL PMP); 0 if skipped
   bool self_intersections_checked = false;
-  double signed_volume = 0.0;             ///< > 0 for an outward-oriented closed mesh
+  double signed_volume = 0.0;  ///< > 0 for an outward-oriented closed mesh
 
   bool is_closed() const { return boundary_edges == 0; }
   bool is_manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices == 0; }

@@ -40,17 +40,22 @@ struct Primitive {
 };
 
 Primitive make_ball(const Vec3& c, double r);
-Primitive make_box(const Vec3& c, const Vec3& half, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
-Primitive make_ellipsoid(const Vec3& c, const Vec3& radii, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
-Primitive make_torus(const Vec3& c, double R_major, double r_minor, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
-Primitive make_cylinder(const Vec3& c, double radius, double half_height, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
+Primitive make_box(const Vec3& c, const Vec3& half,
+                   const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
+Primitive make_ellipsoid(const Vec3& c, const Vec3& radii,
+                         const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
+Primitive make_torus(const Vec3& c, double R_major, double r_minor,
+                     const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
+Primitive make_cylinder(const Vec3& c, double radius, double half_height,
+                        const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
 Primitive make_halfspace(const Vec3& point, const Vec3& outward_normal);
 
 /// Meshes (deterministic). Icosphere: 20·4^subdivisions faces. UV sphere: stacks ≥ 2,
 /// slices ≥ 3. Box: 12 triangles. Torus / cylinder: given segment counts.
 TriangleMesh icosphere(const Vec3& c, double r, int subdivisions);
 TriangleMesh uv_sphere(const Vec3& c, double r, int stacks, int slices);
-TriangleMesh box_mesh(const Vec3& c, const Vec3& half, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
+TriangleMesh box_mesh(const Vec3& c, const Vec3& half,
+                      const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
 TriangleMesh torus_mesh(const Vec3& c, double R_major, double r_minor, int major_segments,
                         int minor_segments, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity());
 TriangleMesh cylinder_mesh(const Vec3& c, double radius, double half_height, int segments,

@@ -29,9 +29,7 @@ SurfacePoints surface_points(const ClassifiedScene& scene);
 struct SceneGeometry {
   std::vector<SceneInput> solids;
   std::vector<int> solid_of;  ///< indexed by ObjectId
-  bool has_solid(ObjectId id) const {
-    return id < solid_of.size() && solid_of[id] >= 0;
-  }
+  bool has_solid(ObjectId id) const { return id < solid_of.size() && solid_of[id] >= 0; }
   /// From voxelize_scene's inputs and report (every object of input n gets solid n).
   static SceneGeometry from(const std::vector<SceneInput>& inputs, const VoxelizeReport& report);
 };
@@ -121,11 +119,11 @@ class TrueNormals {
 
   enum class Feature { Analytic, Face, Edge, Vertex };
   struct Query {
-    Vec3 normal = Vec3::Zero();    ///< outward unit normal
-    Vec3 closest = Vec3::Zero();   ///< closest mesh point (Analytic: the query point itself)
-    double distance = 0.0;         ///< |closest − p| (Analytic: 0)
+    Vec3 normal = Vec3::Zero();           ///< outward unit normal
+    Vec3 closest = Vec3::Zero();          ///< closest mesh point (Analytic: the query point itself)
+    double distance = 0.0;                ///< |closest − p| (Analytic: 0)
     Feature feature = Feature::Analytic;  ///< of the nearest feature (first in face order)
-    int ties = 1;                  ///< distinct closest features averaged
+    int ties = 1;                         ///< distinct closest features averaged
   };
   /// Normal of solid `solid` (an index into geometry.solids) at world point p_ws.
   Query query(int solid, const Vec3& p_ws) const;

@@ -84,10 +84,10 @@ struct VisibilityAccelOptions {
 /// 512-bit inside mask and per-slice ranks, ~150 bytes). The surface points are numbered in
 /// brick order; `perm` maps that number back to the index in `points`, so the normal of a
 /// surface voxel met by a ray is one brick lookup, one popcount and one array read. Plus the
-/// bounding box of all object voxels. Memory: 4 bytes per brick (0.06 bit per voxel) + ~150
-/// bytes per mixed brick + 4 bytes per surface point (+ 1 byte per voxel with mixed_rays).
-/// A Chebyshev distance field over the bricks (1 byte per brick) lets a ray pass a whole cube
-/// of empty bricks at once.
+/// bounding box of all object voxels. Per brick and octant of ray directions, the largest cube
+/// of empty bricks from it toward the octant (empty_reach) lets a ray pass that cube at once.
+/// Memory: 4 + 8 bytes per brick (0.19 bit per voxel) + ~150 bytes per mixed brick + 4 bytes
+/// per surface point (+ 1 byte per voxel with mixed_rays).
 /// Immutable after construction; thread-safe.
 class VisibilityAccel {
  public:
