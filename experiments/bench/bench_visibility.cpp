@@ -100,16 +100,20 @@ void count(benchmark::State& state, const std::vector<vox::PointVisibility>& res
 }
 
 // Args: resolution, rays (6 or 26), perspective (0/1).
-void BM_VisFast(benchmark::State& state) {
-  const auto& p = two_spheres(static_cast<int>(state.range(0)));
-  const auto opt = halfspace(static_cast<int>(state.range(1)));
-  const auto cam = camera(p, state.range(2) != 0);
+/// The timed loop of the fast path on the prebuilt structure, with the counters.
+void time_fast(benchmark::State& state, const Prepared& p, const vox::Camera& cam,
+               const vox::VisibilityOptions& opt) {
   std::vector<vox::PointVisibility> res;
   for (auto _ : state) {
     res = vox::compute_visibility(*p.accel, p.points, p.normals, cam, opt);
     benchmark::DoNotOptimize(res.data());
   }
   count(state, res, p);
+}
+
+void BM_VisFast(benchmark::State& state) {
+  const auto& p = two_spheres(static_cast<int>(state.range(0)));
+  time_fast(state, p, camera(p, state.range(2) != 0), halfspace(static_cast<int>(state.range(1))));
   state.SetLabel(label(static_cast<int>(state.range(1)), state.range(2) != 0) + ", 2 threads");
 }
 
@@ -199,13 +203,7 @@ void BM_VisCriterion(benchmark::State& state) {
   vox::VisibilityOptions opt;
   opt.criterion = vox::Criterion::parse(criteria[state.range(1)]);
   opt.rays = vox::parse_ray_options(rays[state.range(2)]);
-  const auto cam = camera(p, state.range(3) != 0);
-  std::vector<vox::PointVisibility> res;
-  for (auto _ : state) {
-    res = vox::compute_visibility(*p.accel, p.points, p.normals, cam, opt);
-    benchmark::DoNotOptimize(res.data());
-  }
-  count(state, res, p);
+  time_fast(state, p, camera(p, state.range(3) != 0), opt);
   state.SetLabel(std::string(criteria[state.range(1)]) + ", " + rays[state.range(2)] + "-rays " +
                  (state.range(3) ? "perspective" : "orthographic"));
 }

@@ -472,6 +472,26 @@ TEST(FastVisibility, JumpWithinEqualsSteppingWithNext) {
   EXPECT_GT(jumped_total, 100000);
 }
 
+/// Fast path on `accel` against the reference for every camera, ray model and criterion;
+/// returns the number of front-facing decisions compared.
+std::size_t expect_same_views(const Case& c, const VisibilityAccel& accel,
+                              const std::vector<Camera>& cams,
+                              std::initializer_list<const char*> criteria, int& failures) {
+  std::size_t decided = 0;
+  for (const Camera& cam : cams)
+    for (const char* rays : kRays)
+      for (const char* crit : criteria) {
+        VisibilityOptions opt;
+        opt.rays = parse_ray_options(rays);
+        opt.criterion = Criterion::parse(crit);
+        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+        expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
+                    cam.option_syntax() + " " + rays + " " + crit, failures);
+        for (const auto& r : ref) decided += r.state != PointState::BackFacing;
+      }
+  return decided;
+}
+
 /// Small objects far apart in a large grid: empty bricks whose reach toward an octant is many
 /// bricks (long jumps, cubes clipped by the grid), rays that pass close to other objects, and
 /// camera centres in the empty space between them (every octant), on and off brick faces.
@@ -518,18 +538,7 @@ TEST(FastVisibility, SparseLargeSceneEqualsReference) {
   }
   ASSERT_GE(cams.size(), 7u);
   int failures = 0;
-  std::size_t decided = 0;
-  for (const Camera& cam : cams)
-    for (const char* rays : kRays)
-      for (const char* crit : {"halfspace", "strict"}) {
-        VisibilityOptions opt;
-        opt.rays = parse_ray_options(rays);
-        opt.criterion = Criterion::parse(crit);
-        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
-        expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
-                    cam.option_syntax() + " " + rays + " " + crit, failures);
-        for (const auto& r : ref) decided += r.state != PointState::BackFacing;
-      }
+  const std::size_t decided = expect_same_views(c, accel, cams, {"halfspace", "strict"}, failures);
   EXPECT_GT(decided, 10000u);
 }
 
@@ -545,18 +554,11 @@ TEST(FastVisibility, TwoSpheresAt128EqualsReference) {
   const VisibilityAccel accel(c.scene, c.points, {.mixed_rays = true});
   const Vec3 mid = spec.world(Vec3(spec.dims[0] / 2.0, spec.dims[1] / 2.0, spec.dims[2] / 2.0));
   int failures = 0;
-  for (const Camera& cam :
-       {Camera::orthographic(Vec3(0, 0, -1)), Camera::orthographic(Vec3(0.25, 0.35, -1)),
-        Camera::perspective(mid + Vec3(0, 0, 2.5), mid)})
-    for (const char* rays : kRays)
-      for (const char* crit : {"halfspace", "strict", "tangent"}) {
-        VisibilityOptions opt;
-        opt.rays = parse_ray_options(rays);
-        opt.criterion = Criterion::parse(crit);
-        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
-        expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
-                    cam.option_syntax() + " " + rays + " " + crit, failures);
-      }
+  expect_same_views(
+      c, accel,
+      {Camera::orthographic(Vec3(0, 0, -1)), Camera::orthographic(Vec3(0.25, 0.35, -1)),
+       Camera::perspective(mid + Vec3(0, 0, 2.5), mid)},
+      {"halfspace", "strict", "tangent"}, failures);
 }
 
 }  // namespace
