@@ -11,7 +11,7 @@
 namespace vox {
 namespace {
 
-__extension__ typedef __int128 Wide;
+using Wide = detail::RayWide;
 
 // Bits allowed for |U| = |u|·2^S: the error terms stay below 4·2^116 and the end counts use
 // 2|U| + 2^S, all far from the 127-bit limit.
@@ -112,9 +112,9 @@ bool convert_prepared(const RayTarget& t, const int q[3], Converted& out) {
   std::int64_t U[3];
   std::uint64_t amax = 0;
   for (int b = 0; b < 3; ++b) {
-    const std::uint64_t aq = static_cast<std::uint64_t>(q[b] < 0 ? -std::int64_t{q[b]} : q[b]);
-    if (std::bit_width(aq) + S0 > 61) return false;
-    U[b] = t.scaled[b] - static_cast<std::int64_t>(aq << S0) * (q[b] < 0 ? -1 : 1);
+    const std::int64_t qb = q[b];
+    if (std::bit_width(static_cast<std::uint64_t>(qb < 0 ? -qb : qb)) + S0 > 61) return false;
+    U[b] = t.scaled[b] - qb * (std::int64_t{1} << S0);  // both terms below 2^62
     amax = std::max(amax, static_cast<std::uint64_t>(U[b] < 0 ? -U[b] : U[b]));
   }
   out.is_point = true;

@@ -396,8 +396,8 @@ struct Query {
 
   /// The cube of empty bricks from q's empty brick toward the ray's octant (empty_reach, with
   /// sign[a] the ray's direction on axis a), clipped to the grid.
-  static void reach_box(Coord q, const std::uint8_t* reach, std::size_t id, const int sign[3],
-                        const int dims[3], int blo[3], int bhi[3]) {
+  void reach_box(Coord q, const std::uint8_t* reach, std::size_t id, const int sign[3], int blo[3],
+                 int bhi[3]) const {
     const int r = reach[id] - 1;
     for (int a = 0; a < 3; ++a) {
       const int b = q[a] >> kBits;
@@ -443,7 +443,7 @@ struct Query {
         // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
         // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
         int blo[3], bhi[3];
-        reach_box(q, reach, id, T.sign, dims, blo, bhi);
+        reach_box(q, reach, id, T.sign, blo, bhi);
         std::int32_t j = size;
         for (int b = 0; b < 3; ++b) {
           if (T.sign[b] == 0) continue;
@@ -491,13 +491,11 @@ struct Query {
     RayOptions rays = options.rays;
     const bool use_near = rays.model == RayModel::Mixed;
     rays.near_is_dilated = true;
-    const RayTarget target = camera.is_perspective() ? persp_target : RayTarget::along(r);
-    DiscreteRay ray(p, target, accel.spec().dims, rays, use_near ? &accel.near26() : nullptr);
-    int sign[3];
-    for (int a = 0; a < 3; ++a) {
-      const double u = target.is_point ? target.point_is[a] - p[a] : target.direction[a];
-      sign[a] = u < 0 ? -1 : 1;
-    }
+    const Grid3<std::uint8_t>* near = use_near ? &accel.near26() : nullptr;
+    DiscreteRay ray = camera.is_perspective()
+                          ? DiscreteRay(p, persp_target, accel.spec().dims, rays, near)
+                          : DiscreteRay(p, RayTarget::along(r), accel.spec().dims, rays, near);
+    const int sign[3] = {ray.sign(0), ray.sign(1), ray.sign(2)};
     const std::uint8_t* reach = accel.empty_reach(octant_of(sign));
     Coord q;
     std::int32_t steps = 0;
@@ -513,7 +511,7 @@ struct Query {
       const std::uint32_t t = table[id];
       if (t == Accel::kEmptyBrick) {
         int blo[3], bhi[3];
-        reach_box(q, reach, id, sign, dims, blo, bhi);
+        reach_box(q, reach, id, sign, blo, bhi);
         steps += ray.jump_within(blo, bhi);
         continue;
       }

@@ -122,6 +122,7 @@ class RayWalk {
   std::int32_t jump_within(const int lo[3], const int hi[3]);
   std::int32_t count_rest();
   bool at_walk_voxel() const { return m_npending == 0; }
+  int sign(int axis) const { return m_s[axis]; }
 
  private:
   enum class Mode : std::uint8_t { Done, Line26, Walk6, Walk6s, Mixed };
@@ -214,6 +215,9 @@ class DiscreteRay {
   /// After next() returned a voxel: true unless it was a Supercover block voxel with more
   /// voxels of the same 2x2(x2) block still to come (the walk's own voxel comes last).
   bool at_walk_voxel() const { return m_narrow ? m_u.n.at_walk_voxel() : m_u.w.at_walk_voxel(); }
+  /// −1, 0 or +1: the direction of the ray on an axis (sign of U_b; 0 for a dropped or zero
+  /// component and for an empty ray). Every listed voxel's coordinate moves only this way.
+  int sign(int axis) const { return m_narrow ? m_u.n.sign(axis) : m_u.w.sign(axis); }
 
  private:
   union Walks {
