@@ -13,6 +13,7 @@
 #include "vox/exact/exact.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/metrics/metrics.hpp"
+#include "vox/normals/normals.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 #include "vox/voxelize/voxelize.hpp"

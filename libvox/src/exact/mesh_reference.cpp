@@ -15,6 +15,7 @@
 #include "detail/cgal_types.hpp"
 #include "vox/core/error.hpp"
 #include "vox/exact/exact.hpp"
+#include "vox/normals/normals.hpp"
 #include "vox/mesh/primitive.hpp"
 
 namespace vox {

@@ -23,41 +23,6 @@
 namespace vox {
 
 // ---------------------------------------------------------------------------------------------
-// Surface points and geometry
-
-SurfacePoints surface_points(const ClassifiedScene& scene) {
-  const GridSpec& spec = scene.spec();
-  if (scene.labels.spec() != spec)
-    throw InvalidInput("surface_points: label grid and id grid have different geometry");
-  SurfacePoints out;
-  const auto& labels = scene.labels.data();
-  const auto& ids = scene.scene.ids.data();
-  for (std::size_t v = 0; v < labels.size(); ++v)
-    if (labels[v] == Label::Surface) {
-      out.points.push_back(spec.coord(v));
-      out.objects.push_back(ids[v]);
-    }
-  return out;
-}
-
-SceneGeometry SceneGeometry::from(const std::vector<SceneInput>& inputs,
-                                  const VoxelizeReport& report) {
-  if (report.inputs.size() != inputs.size())
-    throw InvalidInput("SceneGeometry: " + std::to_string(inputs.size()) +
-                       " inputs but the voxelize report has " +
-                       std::to_string(report.inputs.size()));
-  SceneGeometry g;
-  g.solids = inputs;
-  std::size_t max_id = 0;
-  for (const auto& in : report.inputs)
-    for (ObjectId id : in.objects) max_id = std::max<std::size_t>(max_id, id);
-  g.solid_of.assign(max_id + 1, -1);
-  for (std::size_t n = 0; n < report.inputs.size(); ++n)
-    for (ObjectId id : report.inputs[n].objects) g.solid_of[id] = static_cast<int>(n);
-  return g;
-}
-
-// ---------------------------------------------------------------------------------------------
 // NormalSpec text forms
 
 namespace {

@@ -222,4 +222,21 @@ Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec
   return scene;
 }
 
+SceneGeometry SceneGeometry::from(const std::vector<SceneInput>& inputs,
+                                  const VoxelizeReport& report) {
+  if (report.inputs.size() != inputs.size())
+    throw InvalidInput("SceneGeometry: " + std::to_string(inputs.size()) +
+                       " inputs but the voxelize report has " +
+                       std::to_string(report.inputs.size()));
+  SceneGeometry g;
+  g.solids = inputs;
+  std::size_t max_id = 0;
+  for (const auto& in : report.inputs)
+    for (ObjectId id : in.objects) max_id = std::max<std::size_t>(max_id, id);
+  g.solid_of.assign(max_id + 1, -1);
+  for (std::size_t n = 0; n < report.inputs.size(); ++n)
+    for (ObjectId id : report.inputs[n].objects) g.solid_of[id] = static_cast<int>(n);
+  return g;
+}
+
 }  // namespace vox

@@ -13,7 +13,8 @@
 
 #include "vox/camera/camera.hpp"
 #include "vox/core/scene.hpp"
-#include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
+#include "vox/voxelize/voxelize.hpp"
 
 namespace vox {
 

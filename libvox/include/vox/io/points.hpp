@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "vox/core/file.hpp"
-#include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 
 namespace vox {

@@ -13,7 +13,7 @@
 #include "vox/camera/camera.hpp"
 #include "vox/core/scene.hpp"
 #include "vox/exact/exact.hpp"
-#include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 
 namespace vox {

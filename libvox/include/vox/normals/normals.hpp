@@ -11,28 +11,10 @@
 
 #include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
+#include "vox/surface/surface.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
 namespace vox {
-
-/// The surface points of a classified scene in linear (x-fastest) order, with their objects.
-/// This order is the order of every per-point array (normals, visibility results, PLY rows).
-struct SurfacePoints {
-  std::vector<Coord> points;
-  std::vector<ObjectId> objects;
-  std::size_t size() const { return points.size(); }
-};
-SurfacePoints surface_points(const ClassifiedScene& scene);
-
-/// The continuous solids the objects came from (world space), for `true` normals and the
-/// exact references: solid_of[id] indexes `solids` (−1: none, e.g. a volume loaded from file).
-struct SceneGeometry {
-  std::vector<SceneInput> solids;
-  std::vector<int> solid_of;  ///< indexed by ObjectId
-  bool has_solid(ObjectId id) const { return id < solid_of.size() && solid_of[id] >= 0; }
-  /// From voxelize_scene's inputs and report (every object of input n gets solid n).
-  static SceneGeometry from(const std::vector<SceneInput>& inputs, const VoxelizeReport& report);
-};
 
 /// Which estimator, with its parameters. Text form (CLI, configs, result tables):
 ///   "true" | "zh" | "tw" | "tw:r=3,win=ball,w=gauss" | "pca:r=3" | "cd" ...
@@ -139,12 +121,6 @@ class TrueNormals {
 
 // ---------------------------------------------------------------------------------------------
 // Packed scenes (large grids; libvox/src/normals/packed_normals.cpp)
-
-/// The surface points of a packed scene (labels from classify_packed), in linear order with
-/// their objects: equal to surface_points of the dense classification. Parallel over slices.
-/// Memory: 14 bytes per point (Coord + ObjectId). \throws InvalidInput if the label grid does
-/// not match the scene grid or a surface voxel belongs to no object.
-SurfacePoints surface_points(const PackedScene& scene, const LabelGrid2& labels);
 
 /// estimate_normals for a packed scene, `tw`/`zh` only: bit-for-bit the vectors
 /// estimate_normals returns on the dense form of the scene (the same fixed-point window sum

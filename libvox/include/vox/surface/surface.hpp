@@ -32,6 +32,21 @@ ClassifiedScene classify_reference(Scene scene, Border border = Border::Six);
 /// \throws InvalidInput for a border other than 6/26 or an object box outside the grid.
 LabelGrid2 classify_packed(const PackedScene& scene, Border border = Border::Six);
 
+/// The surface points of a classified scene in linear (x-fastest) order, with their objects.
+/// This order is the order of every per-point array (normals, visibility results, PLY rows).
+struct SurfacePoints {
+  std::vector<Coord> points;
+  std::vector<ObjectId> objects;
+  std::size_t size() const { return points.size(); }
+};
+SurfacePoints surface_points(const ClassifiedScene& scene);
+
+/// The surface points of a packed scene (labels from classify_packed), in linear order with
+/// their objects: equal to surface_points of the dense classification. Parallel over slices.
+/// Memory: 14 bytes per point (Coord + ObjectId). \throws InvalidInput if the label grid does
+/// not match the scene grid or a surface voxel belongs to no object.
+SurfacePoints surface_points(const PackedScene& scene, const LabelGrid2& labels);
+
 /// Result of one named check on one object.
 struct CheckResult {
   std::string name;  ///< e.g. "s26_touches_inside", "mr(26,6)"

@@ -11,8 +11,8 @@
 #include "vox/camera/camera.hpp"
 #include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
-#include "vox/normals/normals.hpp"
 #include "vox/ray/discrete_ray.hpp"
+#include "vox/surface/surface.hpp"
 
 namespace vox {
 

@@ -101,6 +101,16 @@ struct VoxelizeReport {
   std::string summary() const;  ///< a few readable lines
 };
 
+/// The continuous solids the objects came from (world space), for `true` normals and the
+/// exact references: solid_of[id] indexes `solids` (−1: none, e.g. a volume loaded from file).
+struct SceneGeometry {
+  std::vector<SceneInput> solids;
+  std::vector<int> solid_of;  ///< indexed by ObjectId
+  bool has_solid(ObjectId id) const { return id < solid_of.size() && solid_of[id] >= 0; }
+  /// From voxelize_scene's inputs and report (every object of input n gets solid n).
+  static SceneGeometry from(const std::vector<SceneInput>& inputs, const VoxelizeReport& report);
+};
+
 /// Voxelize several solids into one scene with distinct object ids (1, 2, ... in input order,
 /// each 6-component of an input its own id under KeepAll, components in the order of
 /// components6). Object names: the input's name for its first component, "name#c" for the
