@@ -111,6 +111,36 @@ struct CheckOptions {
 std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
                                       const CheckOptions& options = {});
 
+/// check_object for a packed scene (labels from classify_packed with the border of interest):
+/// the same results as check_object on the dense form, i.e. on
+/// classify(to_scene(scene), border), every field equal (names, pass, counts, fractions, the
+/// same first examples in linear order, histograms, details). Only `object`'s voxels (its
+/// BoxBits) and their labels are read; other objects count as Z^3 − O.
+///
+/// Works on the bounding box of O grown by one (B voxels), never on the whole grid:
+/// - O and S as row-aligned bit planes of the box: 2 bits per box voxel (I = O ∧ ¬S, Z^3 − S
+///   = ¬S are formed word by word); the 3×3×3 predicates, touches-inside, well_composed and
+///   the tunnel checks run on these words, 64 voxels at a time, per slice in parallel (TBB)
+///   with the memo tables of the dense form (2 × 96 KiB per thread).
+/// - o6_connected, separating(α) and separating_components(α) use union-find on the row runs
+///   of O, S and Z^3 − S (no per-voxel label): 8 bytes per run plus 4 bytes per run and
+///   connectivity for the union-find and the component numbers; the graph of S-components and
+///   complement components of separating_components is built from adjacent runs (16 bytes per
+///   edge).
+/// Memory: B / 4 bytes + 16 · (runs of Z^3 − S + runs of S) + 12 · (runs of O, freed before the
+/// others) + small per-slice buffers (the first max_examples failures of each check);
+/// e.g. a 1024^3 box ≈ 270 MiB plus ~16 bytes per row of the box and surface crossing.
+/// Time: O(B / 64 + |S| + runs), the per-point work in parallel; deterministic.
+///
+/// With `reference` it builds the dense ClassifiedScene of O's bounding box (3 bytes per box
+/// voxel: ids and labels) and runs the dense reference check_object on it (coordinates mapped
+/// back), so tests can compare the packed code with the plain serial implementation; not for
+/// large scenes.
+/// \throws InvalidInput if the label grid does not match the scene grid, the object is 0, not
+/// in the scene or has no voxels, lies outside the grid, or one of its voxels is labelled empty.
+std::vector<CheckResult> check_object(const PackedScene& scene, const LabelGrid2& labels,
+                                      ObjectId object, const CheckOptions& options = {});
+
 /// Topological numbers on a 3×3×3 neighbourhood given as 27 booleans, index
 /// (dx+1) + 3(dy+1) + 9(dz+1); the centre entry is ignored.
 /// T26(x,X) = #26-components of X ∩ N*26(x); T6(x,X) = #6-components of X ∩ N*18(x)
