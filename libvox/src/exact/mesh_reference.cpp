@@ -15,8 +15,8 @@
 #include "detail/cgal_types.hpp"
 #include "vox/core/error.hpp"
 #include "vox/exact/exact.hpp"
-#include "vox/normals/normals.hpp"
 #include "vox/mesh/primitive.hpp"
+#include "vox/normals/normals.hpp"
 
 namespace vox {
 
@@ -173,7 +173,7 @@ ExactPointQuery MeshReference::query_point(ObjectId object, const Vec3& p_ws,
   return out;
 }
 
-std::vector<std::uint8_t> MeshReference::exact_visible(const ClassifiedScene& scene,
+std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
                                                        const SurfacePoints& points,
                                                        const Camera& camera) const {
   if (points.objects.size() != points.points.size())
@@ -187,7 +187,6 @@ std::vector<std::uint8_t> MeshReference::exact_visible(const ClassifiedScene& sc
       throw InvalidInput("exact reference 'mesh' needs the source mesh or primitive of object " +
                          std::to_string(id));
   }
-  const GridSpec& spec = scene.spec();
   std::vector<std::uint8_t> out(points.size(), 0);
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, points.size(), 64),

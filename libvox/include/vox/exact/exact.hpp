@@ -119,8 +119,12 @@ class MeshReference final : public ExactSolids {
   /// query_point(...).is_visible() for every surface point (voxel centre in world space), in
   /// the order of `points`: 1 = exactly visible. Parallel (TBB), deterministic.
   /// \throws InvalidInput naming the first object of `points` without a solid.
-  std::vector<std::uint8_t> exact_visible(const ClassifiedScene& scene, const SurfacePoints& points,
+  std::vector<std::uint8_t> exact_visible(const GridSpec& spec, const SurfacePoints& points,
                                           const Camera& camera) const;
+  std::vector<std::uint8_t> exact_visible(const ClassifiedScene& scene, const SurfacePoints& points,
+                                          const Camera& camera) const {
+    return exact_visible(scene.spec(), points, camera);
+  }
 
   double epsilon() const;              ///< ε in world units
   Eigen::AlignedBox3d bounds() const;  ///< bounding box of all triangles

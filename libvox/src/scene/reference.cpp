@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ExactReference (vox/scene/reference.hpp): the mesh or the cube reference behind one handle.
+#include "vox/scene/reference.hpp"
+
+#include "vox/core/error.hpp"
+
+namespace vox {
+
+const char* to_string(ReferenceKind kind) {
+  return kind == ReferenceKind::Mesh ? "mesh" : "cubes";
+}
+
+ReferenceKind parse_reference(const std::string& text) {
+  if (text == "mesh") return ReferenceKind::Mesh;
+  if (text == "cubes") return ReferenceKind::Cubes;
+  throw InvalidInput("unknown exact reference '" + text + "' (expected mesh or cubes)");
+}
+
+struct ExactReference::Impl {
+  const LoadedScene* scene = nullptr;
+  ReferenceKind kind = ReferenceKind::Mesh;
+  std::unique_ptr<MeshReference> mesh;
+  std::unique_ptr<CubeSolids> cubes;
+};
+
+ExactReference::ExactReference(const LoadedScene& scene, ReferenceKind kind,
+                               const MeshReferenceOptions& options)
+    : m_impl(std::make_unique<Impl>()) {
+  m_impl->scene = &scene;
+  m_impl->kind = kind;
+  if (kind == ReferenceKind::Mesh) {
+    for (const auto& o : scene.objects())
+      if (!scene.geometry().has_solid(o.id))
+        throw InvalidInput(scene.description() + ": the mesh reference needs the source meshes " +
+                           "or primitives (object " + std::to_string(o.id) +
+                           " has none; use the cube reference for a volume file)");
+    m_impl->mesh = std::make_unique<MeshReference>(scene.geometry(), options);
+  } else {
+    m_impl->cubes = std::make_unique<CubeSolids>(scene.dense().scene);
+  }
+}
+
+ExactReference::~ExactReference() = default;
+ExactReference::ExactReference(ExactReference&&) noexcept = default;
+ExactReference& ExactReference::operator=(ExactReference&&) noexcept = default;
+
+ReferenceKind ExactReference::kind() const {
+  return m_impl->kind;
+}
+
+std::vector<std::uint8_t> ExactReference::visible(const Camera& camera) const {
+  const LoadedScene& s = *m_impl->scene;
+  if (m_impl->mesh) return m_impl->mesh->exact_visible(s.spec(), s.points(), camera);
+  return cube_visible(s.dense(), s.points(), camera);
+}
+
+DepthImage ExactReference::depth(const Camera& camera, const ImageFrame& frame) const {
+  if (m_impl->mesh) return render_depth_mesh(*m_impl->mesh, camera, frame);
+  return render_depth_cubes(m_impl->scene->dense().scene, camera, frame);
+}
+
+const ExactSolids& ExactReference::solids() const {
+  if (m_impl->mesh) return *m_impl->mesh;
+  return *m_impl->cubes;
+}
+
+const MeshReference* ExactReference::mesh() const {
+  return m_impl->mesh.get();
+}
+
+}  // namespace vox
