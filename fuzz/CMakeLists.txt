@@ -7,7 +7,8 @@ set(src ${PROJECT_SOURCE_DIR}/libvox/src)
 file(GLOB VOX_FUZZ_LIB_SOURCES CONFIGURE_DEPENDS ${src}/core/*.cpp ${src}/io/*.cpp)
 list(APPEND VOX_FUZZ_LIB_SOURCES
   ${src}/camera/camera.cpp ${src}/ray/discrete_ray.cpp ${src}/visibility/visibility.cpp
-  ${src}/mesh/primitive.cpp ${src}/mesh/mesh.cpp ${src}/mesh/mesh_io.cpp ${src}/normals/normals.cpp
+  ${src}/mesh/primitive.cpp ${src}/mesh/mesh.cpp ${src}/mesh/mesh_io.cpp ${src}/mesh/off.cpp
+  ${src}/mesh/obj.cpp ${src}/mesh/ply.cpp ${src}/mesh/stl.cpp ${src}/normals/normals.cpp
   ${src}/normals/true_normals.cpp
   ${PROJECT_SOURCE_DIR}/experiments/harness/config.cpp
   ${PROJECT_BINARY_DIR}/experiments/harness/embedded_configs.cpp)
