@@ -62,6 +62,10 @@ endfunction()
 
 add_subdirectory(libvox)
 add_subdirectory(experiments)
+# `cmake --install build --prefix P`: the library, its headers and CMake package (rules in
+# libvox/CMakeLists.txt, component libvox_Development) and the `vox` program (vox_Runtime).
+include(GNUInstallDirs)
+install(TARGETS vox RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT vox_Runtime)
 if(VOX_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -39,3 +39,25 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME tools.bench_compare
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_compare_test.py)
 endif()
+
+# The installed package: `cmake --install` into build/examples-check/prefix, then
+# libvox/examples configured with find_package(libvox CONFIG) only, built and run
+# (tests/examples/check_examples.cmake). Needs the whole tree built (it installs `vox` too).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" VOX_CONFIG_UPPER)
+add_test(NAME examples.find_package
+         COMMAND ${CMAKE_COMMAND}
+                 "-DVOX_BINARY_DIR=${PROJECT_BINARY_DIR}"
+                 "-DVOX_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/libvox/examples"
+                 "-DVOX_WORK_DIR=${PROJECT_BINARY_DIR}/examples-check"
+                 "-DVOX_GENERATOR=${CMAKE_GENERATOR}"
+                 "-DVOX_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+                 "-DVOX_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+                 "-DVOX_BUILD_TYPE=${CMAKE_BUILD_TYPE}"
+                 "-DVOX_CXX_FLAGS=${CMAKE_CXX_FLAGS}"
+                 "-DVOX_CXX_FLAGS_CONFIG=${CMAKE_CXX_FLAGS_${VOX_CONFIG_UPPER}}"
+                 "-DVOX_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
+                 "-DVOX_LINKER_FLAGS_CONFIG=${CMAKE_EXE_LINKER_FLAGS_${VOX_CONFIG_UPPER}}"
+                 "-DVOX_SHARED_MESHES=${VOX_SHARED_MESHES}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_examples.cmake)
+set_tests_properties(examples.find_package PROPERTIES LABELS "examples;install" TIMEOUT 900
+                     RUN_SERIAL TRUE)
