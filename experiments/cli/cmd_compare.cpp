@@ -9,10 +9,10 @@
 
 #include "common.hpp"
 #include "visible.hpp"
-#include "vox/exact/exact.hpp"
 #include "vox/io/points.hpp"
 #include "vox/metrics/metrics.hpp"
 #include "vox/render/render.hpp"
+#include "vox/scene/reference.hpp"
 
 namespace vox::cli {
 
@@ -57,32 +57,20 @@ struct ReferenceArgs {
 };
 
 struct Reference {
+  std::unique_ptr<ExactReference> ref;  // its solids serve the intrusion test
   std::vector<std::uint8_t> exact;
   DepthImage image;
-  std::optional<DepthImage> fine;       // coverage sampling image (2×2 per pixel)
-  std::unique_ptr<ExactSolids> solids;  // the same reference's solids (intrusion test)
+  std::optional<DepthImage> fine;  // coverage sampling image (2×2 per pixel)
+  const ExactSolids& solids() const { return ref->solids(); }
 };
 
 Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const ReferenceArgs& a) {
   Reference out;
-  const ImageFrame frame = default_frame(ls.scene.spec(), *r.camera, a.pixels_per_voxel);
-  if (a.reference == "mesh") {
-    for (const auto& o : ls.scene.scene.objects)
-      if (!ls.geometry.has_solid(o.id))
-        throw InvalidInput(ls.description +
-                           ": the mesh reference needs the source meshes (use --reference cubes "
-                           "for a volume file)");
-    auto ref = std::make_unique<MeshReference>(ls.geometry);
-    out.exact = ref->exact_visible(ls.scene, r.points, *r.camera);
-    out.image = render_depth_mesh(*ref, *r.camera, frame);
-    out.fine = render_depth_mesh(*ref, *r.camera, frame.refined(2));
-    out.solids = std::move(ref);
-  } else {
-    out.solids = std::make_unique<CubeSolids>(ls.scene.scene);
-    out.exact = cube_visible(ls.scene, r.points, *r.camera);
-    out.image = render_depth_cubes(ls.scene.scene, *r.camera, frame);
-    out.fine = render_depth_cubes(ls.scene.scene, *r.camera, frame.refined(2));
-  }
+  const ImageFrame frame = default_frame(ls.spec(), *r.camera, a.pixels_per_voxel);
+  out.ref = std::make_unique<ExactReference>(ls, parse_reference(a.reference));
+  out.exact = out.ref->visible(*r.camera);
+  out.image = out.ref->depth(*r.camera, frame);
+  out.fine = out.ref->depth(*r.camera, frame.refined(2));
   return out;
 }
 
@@ -90,7 +78,7 @@ Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const Re
 std::vector<std::uint8_t> intrusion_flags(const LoadedScene& ls, const ViewResult& r,
                                           const Reference& e, const MetricsOptions& mo) {
   const auto kinds =
-      classify_intrusions(ls.scene, r.points, r.visibility, *e.solids, *r.camera, mo);
+      classify_intrusions(ls.dense(), r.points, r.visibility, e.solids(), *r.camera, mo);
   std::vector<std::uint8_t> f(kinds.size(), 0);
   for (std::size_t n = 0; n < kinds.size(); ++n)
     f[n] = kinds[n] == IntrusionKind::CrossObject || kinds[n] == IntrusionKind::HiddenSheet;
@@ -112,18 +100,18 @@ Runner add_compare(CLI::App& app) {
   sub->add_option("--json", *json, "Also write the metrics as JSON to this file");
   return [=]() {
     LoadedScene ls = load_scene(*args);
-    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);
     Stopwatch sw;
     const Reference e = compute_reference(ls, r, *ref);
-    const Metrics m = compute_metrics(ls.scene, r.points, r.visibility, e.exact, e.image, *e.solids,
-                                      *r.camera, ref->metrics, e.fine ? &*e.fine : nullptr);
+    const Metrics m =
+        compute_metrics(ls.dense(), r.points, r.visibility, e.exact, e.image, e.solids(), *r.camera,
+                        ref->metrics, e.fine ? &*e.fine : nullptr);
     std::printf("reference %s (%.3f s)\n%s", ref->reference.c_str(), sw.seconds(),
                 m.to_lines().c_str());
     if (!json->empty()) {
       std::ostringstream js;
-      js << "{\"scene\":" << json_str(ls.description)
+      js << "{\"scene\":" << json_str(ls.description())
          << ",\"camera\":" << json_str(r.camera->option_syntax())
          << ",\"criterion\":" << json_str(r.criterion.name())
          << ",\"rays\":" << json_str(to_string(r.rays))
@@ -164,11 +152,11 @@ Runner add_render(CLI::App& app) {
     LoadedScene ls = load_scene(*args);
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);
-    const ImageFrame frame = default_frame(ls.scene.spec(), *r.camera, ref->pixels_per_voxel);
+    const ImageFrame frame = default_frame(ls.spec(), *r.camera, ref->pixels_per_voxel);
     SplatOptions so;
     so.splat_px = *splat;
-    const RgbImage points = render_visible_points(ls.scene.spec(), r.points, r.normals,
-                                                  r.visibility, *r.camera, frame, so);
+    const RgbImage points =
+        render_visible_points(ls.spec(), r.points, r.normals, r.visibility, *r.camera, frame, so);
     RgbImage img = points;
     std::vector<RgbImage> panels;
     std::vector<std::string> captions;
@@ -177,8 +165,8 @@ Runner add_render(CLI::App& app) {
       const RgbImage exact = render_depth_image(e.image, *r.camera);
       if (*mode == "exact") img = exact;
       if (*mode == "overlay")
-        img = render_error_overlay(e.image, *r.camera, ls.scene.spec(), r.points, r.visibility,
-                                   e.exact, intrusion_flags(ls, r, e, ref->metrics));
+        img = render_error_overlay(e.image, *r.camera, ls.spec(), r.points, r.visibility, e.exact,
+                                   intrusion_flags(ls, r, e, ref->metrics));
       if (*mode == "panel") {
         panels = {points, exact};
         captions = {r.criterion.name() + ", " + to_string(r.rays) + "-rays",

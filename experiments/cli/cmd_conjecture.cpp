@@ -63,8 +63,8 @@ fs::path find_config(const std::string& arg) {
 void write_witness_rays(const conjecture::WitnessFiles& w, const conjecture::StudyConfig& cfg) {
   SceneArgs sa;
   sa.sources = {(w.dir / "scene.vol").string()};
-  LoadedScene ls = load_scene(sa);
-  ls.description = "scene.vol";  // the argument `vox visible` gets inside the folder
+  LoadedScene ls = load_scene(sa, false);
+  ls.set_description("scene.vol");  // the argument `vox visible` gets inside the folder
   const auto sp = w.camera.find(' ');
   ViewArgs v;
   (w.camera.substr(0, sp) == "--ortho" ? v.ortho : v.persp) = w.camera.substr(sp + 1);

@@ -42,7 +42,6 @@ Runner add_convert(CLI::App& app) {
     args->sources = {io->at(0)};
     *out = io->at(1);
     LoadedScene ls = load_scene(*args);
-    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
     VolumeWriteOptions o;
     o.compress = *compress;
     o.labels = *labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;
@@ -56,11 +55,11 @@ Runner add_convert(CLI::App& app) {
       throw InvalidInput(*out +
                          ": unknown volume extension (.vol, .binvox, .nrrd, .vti, .raw) "
                          "and no --format");
-    if (o.labels == VolumeLabels::Class || fmt == VolumeFormat::Vti) o.classes = &ls.scene.labels;
-    const auto notes = write_volume(*out, ls.scene.scene, o, fmt);
-    const GridSpec& g = ls.scene.spec();
+    if (o.labels == VolumeLabels::Class || fmt == VolumeFormat::Vti) o.classes = &ls.dense().labels;
+    const auto notes = write_volume(*out, ls.dense().scene, o, fmt);
+    const GridSpec& g = ls.spec();
     std::printf("grid %d x %d x %d, voxel size %.6g, objects %zu\n", g.dims[0], g.dims[1],
-                g.dims[2], g.h, ls.scene.scene.objects.size());
+                g.dims[2], g.h, ls.objects().size());
     for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
     std::printf("wrote %s (%s, labels %s)\n", out->c_str(), to_string(fmt).c_str(),
                 labels->c_str());
@@ -89,12 +88,11 @@ Runner add_export(CLI::App& app) {
   sub->add_flag("--ascii", *ascii, "ASCII PLY (default: binary little-endian)");
   return [=]() {
     LoadedScene ls = load_scene(*args);
-    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
-    const VoxelMesh mesh = boundary_mesh(ls.scene.scene, static_cast<ObjectId>(*object));
+    const VoxelMesh mesh = boundary_mesh(ls.dense().scene, static_cast<ObjectId>(*object));
     if (mesh.quads.empty()) throw InvalidInput(*out + ": no face to write (empty object?)");
     VoxelMeshWriteOptions o;
     o.binary = !*ascii;
-    o.comments = {{"scene", ls.description}, {"color", *colour}};
+    o.comments = {{"scene", ls.description()}, {"color", *colour}};
     if (*colour == "object") {
       for (ObjectId id : mesh.face_object) o.face_colours.push_back(mesh_object_colour(id));
     } else if (*colour == "state") {
@@ -106,7 +104,7 @@ Runner add_export(CLI::App& app) {
       o.comments.push_back({"normals", r.normal_spec.name()});
       // Surface points are in linear order: find the owner of each face by binary search.
       std::vector<std::size_t> lin(r.points.size());
-      const GridSpec& g = ls.scene.spec();
+      const GridSpec& g = ls.spec();
       for (std::size_t n = 0; n < lin.size(); ++n) lin[n] = g.linear(r.points.points[n]);
       VOX_ASSERT(std::is_sorted(lin.begin(), lin.end()));
       for (std::size_t v : mesh.face_voxel) {

@@ -15,18 +15,13 @@ namespace vox::cli {
 namespace {
 
 void print_scene_summary(const LoadedScene& ls) {
-  const GridSpec& g = ls.scene.spec();
+  const GridSpec& g = ls.spec();
   std::printf("grid %d x %d x %d, voxel size %.6g, origin (%.6g, %.6g, %.6g)\n", g.dims[0],
               g.dims[1], g.dims[2], g.h, g.origin.x(), g.origin.y(), g.origin.z());
-  if (!ls.report.inputs.empty()) std::printf("%s", ls.report.summary().c_str());
-  std::size_t surface = 0, inside = 0;
-  for (Label l : ls.scene.labels.data()) {
-    surface += l == Label::Surface;
-    inside += l == Label::Inside;
-  }
+  if (!ls.report().inputs.empty()) std::printf("%s", ls.report().summary().c_str());
   std::printf("objects %zu, surface points %zu, inside points %zu (border%d)\n",
-              ls.scene.scene.objects.size(), surface, inside, static_cast<int>(ls.scene.border));
-  for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
+              ls.objects().size(), ls.points().size(), ls.inside_count(),
+              static_cast<int>(ls.border()));
 }
 
 std::string coord_str(Coord c) {
@@ -47,8 +42,9 @@ Runner add_voxelize(CLI::App& app) {
     Stopwatch sw;
     LoadedScene ls = load_scene(*args);
     print_scene_summary(ls);
-    write_vol(*out, ls.scene.scene, {.compress = *compress});
+    write_vol(*out, ls.dense().scene, {.compress = *compress});
     std::printf("wrote %s (%.2f s)\n", out->c_str(), sw.seconds());
+    print_stats(*args, ls);
     return 0;
   };
 }
@@ -58,14 +54,13 @@ int print_topology(const LoadedScene& ls, bool json, int examples) {
   CheckOptions opt;
   opt.max_examples = examples;
   std::ostringstream js;
-  js << "{\"scene\":" << json_str(ls.description)
-     << ",\"border\":" << static_cast<int>(ls.scene.border) << ",\"dims\":["
-     << ls.scene.spec().dims[0] << "," << ls.scene.spec().dims[1] << "," << ls.scene.spec().dims[2]
-     << "],\"objects\":[";
+  js << "{\"scene\":" << json_str(ls.description())
+     << ",\"border\":" << static_cast<int>(ls.border()) << ",\"dims\":[" << ls.spec().dims[0] << ","
+     << ls.spec().dims[1] << "," << ls.spec().dims[2] << "],\"objects\":[";
   int failed = 0;
   bool first_obj = true;
-  for (const auto& obj : ls.scene.scene.objects) {
-    const auto checks = check_object(ls.scene, obj.id, opt);
+  for (const auto& obj : ls.objects()) {
+    const auto checks = ls.check(obj.id, opt);
     if (!json)
       std::printf("object %d (%s): %zu voxels\n", int(obj.id), obj.name.c_str(), obj.voxels);
     js << (first_obj ? "" : ",") << "{\"id\":" << obj.id << ",\"name\":" << json_str(obj.name)
@@ -118,9 +113,10 @@ Runner add_check(CLI::App& app) {
   sub->add_option("--examples", *examples, "Failing voxels listed per check")
       ->check(CLI::Range(0, 1000));
   return [=]() {
-    LoadedScene ls = load_scene(*args);
+    LoadedScene ls = load_scene(*args, !*json);
     if (!*json) print_scene_summary(ls);
     print_topology(ls, *json, *examples);
+    if (!*json) print_stats(*args, ls);
     return 0;
   };
 }

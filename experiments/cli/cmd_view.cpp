@@ -289,7 +289,7 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   SceneArgs sa;
   sa.sources = {(dir / "scene.vol").string()};
   if (w["border"]) sa.border = w["border"].as<int>();
-  LoadedScene ls = load_scene(sa);
+  LoadedScene ls = load_scene(sa, false);
   ViewArgs v;
   const auto sp = camera_opt.find(' ');
   if (sp == std::string::npos)
@@ -306,7 +306,8 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
     if (r26.points.points[q] == p) idx = q;
   if (idx == r26.points.size())
     throw InvalidInput(wj.string() + ": the point " + coord_json(p) + " is not a surface point");
-  const GridSpec& spec = ls.scene.spec();
+  const GridSpec& spec = ls.spec();
+  const ClassifiedScene& cs = ls.dense();
   const Coord b6 = r6.visibility[idx].blocker, b26 = r26.visibility[idx].blocker;
   const auto ray6 = conjecture::ray_until(spec, p, *r26.camera, RayModel::Six, b6);
   const auto ray26 = conjecture::ray_until(spec, p, *r26.camera, RayModel::TwentySix, b26);
@@ -324,11 +325,11 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   d.visibility = &r26.visibility;
   d.visibility6 = &r6.visibility;
   for (std::size_t c = 0; c < spec.size(); ++c)
-    if (ls.scene.labels[c] == Label::Inside) {
+    if (cs.labels[c] == Label::Inside) {
       d.inside.push_back(spec.coord(c));
-      d.inside_object.push_back(ls.scene.scene.ids[c]);
+      d.inside_object.push_back(cs.scene.ids[c]);
     }
-  d = objects_of(ls.scene, std::move(d));
+  d = objects_of(cs, std::move(d));
   d.witness = "{\"point\":" + coord_json(p) + ",\"normal\":" + vec_json(r26.normals[idx]) +
               ",\"blocker6\":" + coord_json(b6) + ",\"blocker26\":" + coord_json(b26) +
               ",\"ray6\":" + b64(coords_u16(ray6)) + ",\"ray26\":" + b64(coords_u16(ray26)) +
@@ -355,19 +356,18 @@ Runner add_view(CLI::App& app) {
       view_points_ply(src, *out);
     } else {
       LoadedScene ls = load_scene(*args);
-      for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
       const ViewResult r = compute_view(ls, *view);
       print_view_summary(r);
       PageData d;
-      d.title = ls.description;
+      d.title = ls.description();
       d.description = r.camera->option_syntax() + ", criterion " + r.criterion.name() + ", rays " +
                       to_string(r.rays) + ", normals " + r.normal_spec.name();
-      d.spec = ls.scene.spec();
+      d.spec = ls.spec();
       d.camera = r.camera.get();
       d.points = &r.points;
       d.normals = &r.normals;
       d.visibility = &r.visibility;
-      d = objects_of(ls.scene, std::move(d));
+      d = objects_of(ls.dense(), std::move(d));
       write_page(*out, d);
     }
     std::printf("wrote %s (%ju bytes)\n", out->c_str(),

@@ -10,8 +10,8 @@
 
 #include "common.hpp"
 #include "visible.hpp"
-#include "vox/exact/exact.hpp"
 #include "vox/io/points.hpp"
+#include "vox/scene/reference.hpp"
 
 namespace vox::cli {
 
@@ -46,21 +46,21 @@ Camera ViewArgs::camera(const GridSpec& spec) const {
 
 ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
   ViewResult r;
-  r.camera = std::make_unique<Camera>(v.camera(ls.scene.spec()));
+  r.camera = std::make_unique<Camera>(v.camera(ls.spec()));
   r.criterion = Criterion::parse(v.criterion);
   r.rays = parse_ray_options(v.rays);
   r.normal_spec = NormalSpec::parse(v.normals);
   std::optional<tbb::global_control> limit;
   if (v.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, v.threads);
-  r.points = surface_points(ls.scene);
+  r.points = ls.points();
   Stopwatch sn;
-  r.normals = estimate_normals(ls.scene, r.points, r.normal_spec, &ls.geometry);
+  r.normals = ls.normals(r.normal_spec);
   r.normal_seconds = sn.seconds();
   VisibilityOptions opt;
   opt.criterion = r.criterion;
   opt.rays = r.rays;
   Stopwatch sv;
-  r.visibility = compute_visibility(ls.scene, r.points, r.normals, *r.camera, opt);
+  r.visibility = ls.visibility(r.normals, *r.camera, opt);
   r.visibility_seconds = sv.seconds();
   return r;
 }
@@ -88,16 +88,14 @@ void print_view_summary(const ViewResult& r) {
 
 PointsPly to_ply(const LoadedScene& ls, const ViewResult& r) {
   PointsPly d;
-  d.spec = ls.scene.spec();
+  d.spec = ls.spec();
   d.points = r.points;
   d.normals = r.normals;
   d.visibility = r.visibility;
-  d.comments = {{"scene", ls.description},
-                {"camera", r.camera->option_syntax()},
-                {"criterion", r.criterion.name()},
-                {"rays", to_string(r.rays)},
-                {"normals", r.normal_spec.name()},
-                {"border", std::to_string(static_cast<int>(ls.scene.border))}};
+  d.comments = {
+      {"scene", ls.description()},       {"camera", r.camera->option_syntax()},
+      {"criterion", r.criterion.name()}, {"rays", to_string(r.rays)},
+      {"normals", r.normal_spec.name()}, {"border", std::to_string(static_cast<int>(ls.border()))}};
   return d;
 }
 
@@ -119,20 +117,11 @@ Runner add_visible(CLI::App& app) {
   sub->add_flag("--ascii", *ascii, "Write ASCII PLY (default: binary little-endian)");
   return [=]() {
     LoadedScene ls = load_scene(*args);
-    for (const auto& n : ls.notes) std::printf("note: %s\n", n.c_str());
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);
     std::vector<std::uint8_t> exact;
-    if (*reference == "mesh") {
-      for (const auto& o : ls.scene.scene.objects)
-        if (!ls.geometry.has_solid(o.id))
-          throw InvalidInput(ls.description +
-                             ": the mesh reference needs the source meshes (use --reference "
-                             "cubes for a volume file)");
-      exact = MeshReference(ls.geometry).exact_visible(ls.scene, r.points, *r.camera);
-    } else if (*reference == "cubes") {
-      exact = cube_visible(ls.scene, r.points, *r.camera);
-    }
+    if (!reference->empty())
+      exact = ExactReference(ls, parse_reference(*reference)).visible(*r.camera);
     if (!reference->empty()) {
       std::size_t agree = 0, ex = 0;
       for (std::size_t n = 0; n < exact.size(); ++n) {
@@ -151,6 +140,7 @@ Runner add_visible(CLI::App& app) {
       write_points_ply(*out, ply, !*ascii);
       std::printf("wrote %s\n", out->c_str());
     }
+    print_stats(*args, ls);
     return 0;
   };
 }

@@ -10,13 +10,11 @@
 #include <vector>
 
 #include "text_util.hpp"
-#include "vox/normals/normals.hpp"
-#include "vox/surface/surface.hpp"
-#include "vox/voxelize/voxelize.hpp"
+#include "vox/scene/load.hpp"
 
 namespace vox::cli {
 
-/// Options every scene-taking command shares.
+/// Options every scene-taking command shares (the scene layer's LoadOptions on the command line).
 struct SceneArgs {
   std::vector<std::string> sources;  ///< mesh files, one volume file, or a built-in scene name
   int resolution = 0;                ///< 0: the source's default (64 for meshes)
@@ -25,30 +23,22 @@ struct SceneArgs {
   bool allow_open = false;
   bool allow_self_intersections = false;
   int border = 6;
+  std::string storage = "auto";
+  bool stats = false;
   void add_to(CLI::App& app, bool many);
+  LoadOptions options() const;
 };
 
-struct LoadedScene {
-  ClassifiedScene scene;
-  SceneGeometry geometry;
-  VoxelizeReport report;
-  std::vector<std::string> notes;  ///< what loading did (e.g. "mesh is open; --allow-open")
-  std::string description;
-};
+using vox::LoadedScene;
 
-/// Built-in scenes: "paper:two-spheres" (Fig. 6, default 75^3), "paper:two-cuboids"
-/// (Fig. 7, default 50^3).
-bool is_builtin_scene(const std::string& name);
-std::vector<SceneInput> builtin_scene(const std::string& name, int* default_resolution);
-
-/// True if `src` is a volume file: a known volume extension, or (for other extensions that are
-/// not meshes) an existing file whose first bytes are a volume magic.
-bool is_volume_source(const std::string& src);
-
-/// Load and classify. \throws vox::Error with a one-line message naming the file.
-LoadedScene load_scene(const SceneArgs& args);
+/// Load and classify through the scene layer, printing its notes ("note: ...").
+/// \throws vox::Error with a one-line message naming the file.
+LoadedScene load_scene(const SceneArgs& args, bool print_notes = true);
 
 ComponentPolicy parse_components(const std::string& s);
+
+/// With --stats: one line per stage (time, peak resident memory) and the total.
+void print_stats(const SceneArgs& args, const LoadedScene& ls);
 
 // Subcommands: each registers itself on the app and returns the function that runs it.
 using Runner = std::function<int()>;

@@ -14,8 +14,7 @@ Runner add_conjecture(CLI::App& app);  // cmd_conjecture.cpp
 }
 
 namespace vox::cli {
-Runner add_scale(CLI::App& app);  // cmd_scale.cpp
-Runner add_view(CLI::App& app);   // cmd_view.cpp
+Runner add_view(CLI::App& app);  // cmd_view.cpp
 }  // namespace vox::cli
 
 int main(int argc, char** argv) {
@@ -32,7 +31,6 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_merge(app));
   reg(vox::cli::add_convert(app));
   reg(vox::cli::add_export(app));
-  reg(vox::cli::add_scale(app));
   reg(vox::cli::add_conjecture(app));
   reg(vox::cli::add_view(app));
   try {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "support/files.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/surface/surface.hpp"
@@ -197,34 +198,32 @@ TEST(PackedPipeline, ResultsDoNotDependOnThreadCount) {
   EXPECT_EQ(one, two);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), {});
-}
+using test::slurp;
 
-TEST(ScaleCli, SameFileAsVoxVisible) {
+TEST(PackedCli, SameFileAsTheDenseStorage) {
   if (!std::filesystem::exists(VOX_CLI)) GTEST_SKIP() << "build the vox program first";
   const std::string dir = ::testing::TempDir();
-  for (const std::string view : {"--ortho 0.3,0.2,-1 --rays 6", "--persp 0.5,0.5,3 --rays 26"}) {
-    const std::string a = dir + "/scale.ply", b = dir + "/visible.ply";
-    const std::string cli = VOX_CLI;
-    ASSERT_EQ(std::system(
-                  (cli + " scale paper:two-spheres --res 64 " + view + " -o " + a + " > /dev/null")
-                      .c_str()),
+  const std::string cli = VOX_CLI;
+  for (const std::string view :
+       {"--ortho 0.3,0.2,-1 --rays 6", "--persp 0.5,0.5,3 --rays 26 --normals true",
+        "--ortho 0,1,-1 --rays mixed --normals pca"}) {
+    const std::string a = dir + "/packed.ply", b = dir + "/dense.ply", log = dir + "/log.txt";
+    ASSERT_EQ(std::system((cli + " visible paper:two-spheres --res 64 --stats " + view + " -o " +
+                           a + " > " + log)
+                              .c_str()),
               0);
-    ASSERT_EQ(std::system((cli + " visible paper:two-spheres --res 64 " + view + " -o " + b +
-                           " > /dev/null")
+    const std::string stats = slurp(log);
+    for (const char* stage : {"voxelize", "classify", "points", "normals", "visibility", "total"})
+      EXPECT_NE(stats.find(std::string("stats: ") + stage), std::string::npos) << stats;
+    EXPECT_NE(stats.find("(packed storage)"), std::string::npos) << stats;
+    ASSERT_EQ(std::system((cli + " visible paper:two-spheres --res 64 --storage dense " + view +
+                           " -o " + b + " > /dev/null")
                               .c_str()),
               0);
     const std::string sa = slurp(a), sb = slurp(b);
     EXPECT_GT(sa.size(), 1000u);
     EXPECT_TRUE(sa == sb) << view;
   }
-  // Errors: one line, exit code 1.
-  EXPECT_NE(std::system((std::string(VOX_CLI) + " scale paper:two-spheres --res 32 --ortho 0,0,-1 "
-                                                "--normals pca 2> /dev/null > /dev/null")
-                            .c_str()),
-            0);
 }
 
 }  // namespace

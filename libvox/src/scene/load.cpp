@@ -162,7 +162,7 @@ void apply_policy(const TriangleMesh& mesh, const std::string& name, const MeshP
                        "winding number anyway)");
   if (open)
     note(rep.defects() +
-         "; voxelized anyway (allow-open): inside = non-zero winding number of the column "
+         "; voxelized anyway (--allow-open): inside = non-zero winding number of the column "
          "crossings, unreliable near the defects");
   if (rep.self_intersections && !policy.allow_self_intersections)
     throw InvalidInput(name + ": " + std::to_string(rep.self_intersections) +
@@ -170,7 +170,7 @@ void apply_policy(const TriangleMesh& mesh, const std::string& name, const MeshP
                        " / allow_self_intersections: true to voxelize by winding number anyway)");
   if (rep.self_intersections)
     note(
-        "self-intersecting; voxelized anyway (allow-self-intersections): inside = non-zero "
+        "self-intersecting; voxelized anyway (--allow-self-intersections): inside = non-zero "
         "winding number");
 }
 
@@ -248,6 +248,9 @@ const std::vector<std::string>& LoadedScene::notes() const {
 }
 const std::string& LoadedScene::description() const {
   return m_impl->description;
+}
+void LoadedScene::set_description(std::string description) {
+  m_impl->description = std::move(description);
 }
 const std::vector<StageStat>& LoadedScene::stats() const {
   return m_impl->stats;

@@ -98,6 +98,7 @@ class LoadedScene {
   const std::vector<std::string>& notes() const;
   /// The sources, space-separated.
   const std::string& description() const;
+  void set_description(std::string description);
   /// Stage times so far: voxelize, classify, points, then one entry per later stage that
   /// recorded itself (normals, visibility, dense, ...).
   const std::vector<StageStat>& stats() const;
