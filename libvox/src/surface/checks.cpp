@@ -22,6 +22,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "surface/check_common.hpp"
 #include "surface/local_topology.hpp"
 #include "vox/core/error.hpp"
 #include "vox/surface/surface.hpp"
@@ -29,7 +30,11 @@
 namespace vox {
 namespace {
 
+using detail::make_result;
 using detail::NbMask;
+using detail::NbMemo;
+using detail::o_results;
+using detail::s_results;
 
 constexpr std::uint8_t kInO = 1, kInS = 2, kInI = 4;
 
@@ -139,20 +144,6 @@ Box make_box(const ClassifiedScene& cs, ObjectId object, bool serial) {
   return box;
 }
 
-CheckResult make_result(std::string name, std::size_t tested, std::size_t failed,
-                        std::vector<Coord> examples, std::string detail) {
-  CheckResult r;
-  r.name = std::move(name);
-  r.tested = tested;
-  r.failed = failed;
-  r.pass = failed == 0;
-  r.fraction =
-      tested == 0 ? 1.0 : static_cast<double>(tested - failed) / static_cast<double>(tested);
-  r.examples = std::move(examples);
-  r.detail = std::move(detail);
-  return r;
-}
-
 /// Result of a per-surface-point check from its pass flags (one per entry of box.surface).
 CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8_t>& ok,
                   std::size_t max_examples, const std::string& what) {
@@ -163,9 +154,7 @@ CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8
     ++failed;
     if (examples.size() < max_examples) examples.push_back(box.global(box.surface[s]));
   }
-  std::string detail =
-      std::to_string(failed) + " of " + std::to_string(ok.size()) + " surface points " + what;
-  return make_result(std::move(name), ok.size(), failed, std::move(examples), std::move(detail));
+  return detail::point_result(std::move(name), ok.size(), failed, std::move(examples), what);
 }
 
 /// α-components of the box voxels with (flags & mask) == want; label −1 elsewhere. Components
@@ -177,17 +166,16 @@ CheckResult tally(std::string name, const Box& box, const std::vector<std::uint8
 /// the runs, and the only serial part is the union over runs.
 int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Connectivity alpha,
                      std::unique_ptr<std::int32_t[]>& label) {
-  struct Run {
-    int i0, i1;  // [i0, i1)
-  };
   const int nx = box.nx, ny = box.ny, nz = box.nz;
   const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   auto row_of = [&](int j, int k) {
     return static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k);
   };
   // 1. Runs per row, collected per slice in parallel, then placed in row order.
-  std::vector<std::vector<Run>> slice_runs(static_cast<std::size_t>(nz));
-  std::vector<std::size_t> row_start(rows + 1, 0);
+  std::vector<std::vector<detail::RowRun>> slice_runs(static_cast<std::size_t>(nz));
+  detail::BoxRuns R;
+  std::vector<std::size_t>& row_start = R.row_start;
+  row_start.assign(rows + 1, 0);
   tbb::parallel_for(0, nz, [&](int k) {
     auto& out = slice_runs[static_cast<std::size_t>(k)];
     for (int j = 0; j < ny; ++j) {
@@ -207,59 +195,17 @@ int label_components(const Box& box, std::uint8_t mask, std::uint8_t want, Conne
     }
   });
   for (std::size_t r = 0; r < rows; ++r) row_start[r + 1] += row_start[r];
-  std::vector<Run> runs(row_start[rows]);
+  std::vector<detail::RowRun>& runs = R.runs;
+  runs.resize(row_start[rows]);
   tbb::parallel_for(0, nz, [&](int k) {
     const auto& in = slice_runs[static_cast<std::size_t>(k)];
     std::copy(in.begin(), in.end(),
               runs.begin() + static_cast<std::ptrdiff_t>(row_start[row_of(0, k)]));
   });
   slice_runs.clear();
-  // 2. Union-find over runs; the root is the smallest run index (the first run in order).
-  std::vector<std::uint32_t> parent(runs.size());
-  for (std::size_t r = 0; r < parent.size(); ++r) parent[r] = static_cast<std::uint32_t>(r);
-  auto find = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  auto unite = [&](std::uint32_t x, std::uint32_t y) {
-    x = find(x);
-    y = find(y);
-    if (x == y) return;
-    if (x < y) std::swap(x, y);
-    parent[x] = y;
-  };
-  const bool six = alpha == Connectivity::Six;
-  const int slack = six ? 0 : 1;  // 26: x ranges may be one voxel apart
-  // Earlier neighbour rows (dj, dk): 6: (−1, 0), (0, −1); 26: also (−1, −1), (1, −1).
-  const int nbr[4][2] = {{-1, 0}, {0, -1}, {-1, -1}, {1, -1}};
-  const int nnbr = six ? 2 : 4;
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      const std::size_t r = row_of(j, k);
-      for (int t = 0; t < nnbr; ++t) {
-        const int j2 = j + nbr[t][0], k2 = k + nbr[t][1];
-        if (j2 < 0 || j2 >= ny || k2 < 0) continue;
-        const std::size_t r2 = row_of(j2, k2);
-        // Merge-walk the two sorted run lists; the run that ends first is done.
-        std::size_t a = row_start[r], b = row_start[r2];
-        const std::size_t ae = row_start[r + 1], be = row_start[r2 + 1];
-        while (a < ae && b < be) {
-          if (runs[a].i0 < runs[b].i1 + slack && runs[b].i0 < runs[a].i1 + slack)
-            unite(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
-          if (runs[a].i1 < runs[b].i1)
-            ++a;
-          else
-            ++b;
-        }
-      }
-    }
-  // 3. Component numbers in the order of each component's first run, then the labels.
-  std::vector<std::int32_t> comp(runs.size());
-  int comps = 0;
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    const std::uint32_t root = find(static_cast<std::uint32_t>(r));
-    comp[r] = root == r ? comps++ : comp[root];
-  }
+  // 2. Union-find over runs, components numbered in the order of their first run.
+  std::vector<std::int32_t> comp;
+  const int comps = detail::number_components(R, ny, nz, alpha, comp);
   // Not value-initialised: every entry is written below, row by row in parallel (a serial
   // fill of this box-sized array and its page faults cost more than the labelling).
   label.reset(new std::int32_t[box.flags.size()]);
@@ -348,22 +294,12 @@ CheckResult separating_components_result(const Box& box, Connectivity alpha,
                                          const std::vector<std::int32_t>& comp_of,
                                          const std::vector<std::uint8_t>& ok,
                                          std::size_t max_examples) {
-  const std::size_t K = complement_comps.size();
-  std::vector<std::uint8_t> comp_fails(K, 0);
-  std::size_t not_two = 0;
-  for (std::size_t c = 0; c < K; ++c)
-    if (complement_comps[c] != 2) comp_fails[c] = 1, ++not_two;
+  std::vector<std::uint8_t> comp_fails(complement_comps.size(), 0);
   for (std::size_t s = 0; s < ok.size(); ++s)
     if (!ok[s]) comp_fails[static_cast<std::size_t>(comp_of[s])] = 1;
-  std::size_t failing = 0;
-  for (std::uint8_t f : comp_fails) failing += f;
-  const std::string a = std::to_string(neighbour_count(alpha));
-  CheckResult r = tally("separating_components(" + a + ")", box, ok, max_examples,
-                        "fail (component not separating, or not " + a + "-adjacent to both sides)");
-  r.detail = "S has " + std::to_string(K) + " 26-components, " + std::to_string(failing) +
-             " fail (" + std::to_string(not_two) + " with Z^3-C not two " + a + "-components); " +
-             r.detail;
-  return r;
+  CheckResult r = tally("", box, ok, max_examples, "");
+  return detail::separating_components_result(alpha, complement_comps, std::move(comp_fails),
+                                              r.tested, r.failed, std::move(r.examples));
 }
 
 /// separating_components(α), linear: S-components C (26-components of S; `comp_of` per surface
@@ -404,120 +340,28 @@ CheckResult check_separating_components(const Box& box, Connectivity alpha,
   std::vector<std::uint64_t> edges;
   for (const auto& e : block_edges) edges.insert(edges.end(), e.begin(), e.end());
   block_edges.clear();
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  auto edge_c = [&](std::size_t e) { return static_cast<int>(edges[e] >> 32); };
-  auto edge_l = [&](std::size_t e) { return static_cast<int>(edges[e] & 0xffffffffu); };
-
-  // 2. Undirected CSR over nodes 0..m−1 (L) and m..m+K−1 (C).
-  const std::size_t N = static_cast<std::size_t>(m) + static_cast<std::size_t>(K);
-  std::vector<std::size_t> start(N + 1, 0);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    ++start[static_cast<std::size_t>(edge_l(e)) + 1];
-    ++start[static_cast<std::size_t>(m + edge_c(e)) + 1];
-  }
-  for (std::size_t v = 0; v < N; ++v) start[v + 1] += start[v];
-  std::vector<std::uint32_t> adj(start[N]);
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      const std::uint32_t l = static_cast<std::uint32_t>(edge_l(e));
-      const std::uint32_t c = static_cast<std::uint32_t>(m + edge_c(e));
-      adj[fill[l]++] = c;
-      adj[fill[c]++] = l;
-    }
-  }
-  // C's adjacency (its L neighbours, ascending) is edges[c_start[c], c_start[c + 1]).
-  std::vector<std::size_t> c_start(static_cast<std::size_t>(K) + 1, 0);
-  for (std::size_t e = 0; e < edges.size(); ++e) ++c_start[static_cast<std::size_t>(edge_c(e)) + 1];
-  for (int c = 0; c < K; ++c) c_start[c + 1] += c_start[c];
-
-  // 3. Iterative DFS: discovery time, low point and parent of every node.
-  constexpr std::uint32_t kNone = UINT32_MAX;
-  std::vector<std::uint32_t> disc(N, kNone), low(N), parent(N, kNone);
-  std::vector<std::size_t> next(start.begin(), start.end() - 1);
-  std::vector<std::uint32_t> stack;
-  std::uint32_t timer = 0;
-  int roots = 0;
-  for (std::size_t r = 0; r < N; ++r) {
-    if (disc[r] != kNone) continue;
-    ++roots;
-    disc[r] = low[r] = timer++;
-    stack.push_back(static_cast<std::uint32_t>(r));
-    while (!stack.empty()) {
-      const std::uint32_t v = stack.back();
-      if (next[v] < start[v + 1]) {
-        const std::uint32_t u = adj[next[v]++];
-        if (disc[u] == kNone) {
-          parent[u] = v;
-          disc[u] = low[u] = timer++;
-          stack.push_back(u);
-        } else if (u != parent[v]) {  // edges are simple: the one to the parent is the tree edge
-          low[v] = std::min(low[v], disc[u]);
-        }
-      } else {
-        stack.pop_back();
-        if (parent[v] != kNone) low[parent[v]] = std::min(low[parent[v]], low[v]);
-      }
-    }
-  }
-  // 4. Per C: the components of G − C and the one holding each neighbour L. Piece 0 is the
-  // part containing C's DFS parent (absent for a root); each child subtree u with
-  // low[u] >= disc[C] (all of them at a root) is a piece of its own; other child subtrees
-  // reach above C and join piece 0.
-  std::vector<int> complement_comps(static_cast<std::size_t>(K));
-  std::vector<std::int32_t> piece(edges.size(), 0);
-  std::vector<std::uint32_t> children;
-  std::vector<std::int32_t> child_piece;
-  for (int c = 0; c < K; ++c) {
-    const std::uint32_t v = static_cast<std::uint32_t>(m + c);
-    const bool root = parent[v] == kNone;
-    children.clear();
-    child_piece.clear();
-    int pieces = root ? 0 : 1;
-    for (std::size_t a = start[v]; a < start[v + 1]; ++a)
-      if (parent[adj[a]] == v) children.push_back(adj[a]);
-    std::sort(children.begin(), children.end(),
-              [&](std::uint32_t x, std::uint32_t y) { return disc[x] < disc[y]; });
-    for (std::uint32_t u : children)
-      child_piece.push_back(root || low[u] >= disc[v] ? pieces++ : 0);
-    complement_comps[static_cast<std::size_t>(c)] = roots - 1 + pieces;
-    for (std::size_t e = c_start[c]; e < c_start[c + 1]; ++e) {
-      const std::uint32_t l = static_cast<std::uint32_t>(edge_l(e));
-      if (disc[l] < disc[v]) continue;  // an ancestor: piece 0
-      // A descendant: subtrees are contiguous in discovery order, so l lies in the subtree of
-      // the last child discovered before it.
-      const auto it =
-          std::upper_bound(children.begin(), children.end(), disc[l],
-                           [&](std::uint32_t t, std::uint32_t u) { return t < disc[u]; });
-      piece[e] = child_piece[static_cast<std::size_t>(it - children.begin()) - 1];
-    }
-  }
-  // 5. Per point: the pieces its α-neighbours in Z^3 − S lie in.
+  // 2. The graph's DFS: complement components per C and the piece of each edge.
+  const detail::ComponentGraph g = detail::component_graph(std::move(edges), m, K);
+  // 3. Per point: the pieces its α-neighbours in Z^3 − S lie in.
   std::vector<std::uint8_t> ok(ns);
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, ns, 512), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t s = r.begin(); s != r.end(); ++s) {
-          const std::size_t id = box.surface[s];
-          const int c = comp_of[s];
-          if (complement_comps[static_cast<std::size_t>(c)] != 2) {
-            ok[s] = 0;
-            continue;
-          }
-          const auto e0 = edges.begin() + static_cast<std::ptrdiff_t>(c_start[c]);
-          const auto e1 = edges.begin() + static_cast<std::ptrdiff_t>(c_start[c + 1]);
-          const std::uint64_t hi = static_cast<std::uint64_t>(c) << 32;
-          bool seen[2] = {false, false};
-          for (int q = 0; q < n; ++q) {
-            const std::int32_t l = l_label[id + delta[q]];
-            if (l < 0) continue;
-            const auto it = std::lower_bound(e0, e1, hi | static_cast<std::uint32_t>(l));
-            seen[piece[static_cast<std::size_t>(it - edges.begin())]] = true;
-          }
-          ok[s] = seen[0] && seen[1];
-        }
-      });
-  return separating_components_result(box, alpha, complement_comps, comp_of, ok, max_examples);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ns, 512),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t s = r.begin(); s != r.end(); ++s) {
+                        const std::size_t id = box.surface[s];
+                        const int c = comp_of[s];
+                        if (g.complement_comps[static_cast<std::size_t>(c)] != 2) {
+                          ok[s] = 0;
+                          continue;
+                        }
+                        bool seen[2] = {false, false};
+                        for (int q = 0; q < n; ++q) {
+                          const std::int32_t l = l_label[id + delta[q]];
+                          if (l >= 0) seen[g.piece_of(c, l)] = true;
+                        }
+                        ok[s] = seen[0] && seen[1];
+                      }
+                    });
+  return separating_components_result(box, alpha, g.complement_comps, comp_of, ok, max_examples);
 }
 
 /// α-components of the box voxels with member(id), by a plain serial breadth-first flood; label
@@ -628,11 +472,8 @@ CheckResult check_well_composed(const Box& box, std::uint8_t flag, std::string n
                      std::to_string(failed) + " critical configurations");
 }
 
-/// The tests of check_tunnels26 on 64 voxels at a time: each box row of X as bits, and for every
-/// forward offset d the pair, unit-neighbour and b − e_t voxels of a whole word of a's as shifted
-/// words of the rows involved. Per slice k: pairs examined, tunnel pairs and the first examples
-/// (in the order of the coordinate form: a in linear order, then d in `forward` order). Rows and
-/// bits outside the box hold no X; a pair counts only if b is in the box.
+/// The word-parallel form of check_tunnels26 (detail::tunnels26_words) on the box rows of X as
+/// bits.
 void tunnels26_words(const Box& box, std::uint8_t set, const std::vector<Coord>& forward,
                      std::vector<std::size_t>& slice_tested, std::vector<std::size_t>& slice_failed,
                      std::vector<std::vector<Coord>>& slice_examples, std::size_t max_examples) {
@@ -650,68 +491,9 @@ void tunnels26_words(const Box& box, std::uint8_t set, const std::vector<Coord>&
         if (f[i] & set) out[i >> 6] |= std::uint64_t{1} << (i & 63);
     }
   });
-  // Word w of row (j + o.j, k + o.k) seen from a's positions shifted by o.i ∈ {−1, 0, 1}.
-  auto word = [&](int j, int k, Coord o, int w) -> std::uint64_t {
-    const std::uint64_t* r = bits.data() + row_of(j + o.j, k + o.k) * W;
-    if (o.i == 0) return r[w];
-    if (o.i > 0) return (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0);
-    return (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0);
-  };
-  const std::uint64_t last_mask = nx % 64 ? (std::uint64_t{1} << (nx % 64)) - 1 : ~std::uint64_t{0};
-  auto valid = [&](int w, int dx) {  // a's positions in the box whose x + dx is in the box too
-    std::uint64_t m = w + 1 == W ? last_mask : ~std::uint64_t{0};
-    if (dx > 0 && w + 1 == W) m &= m >> 1;         // x + 1 < nx
-    if (dx < 0 && w == 0) m &= ~std::uint64_t{1};  // x − 1 >= 0
-    return m;
-  };
-  const int nd = static_cast<int>(forward.size());
-  tbb::parallel_for(0, nz, [&](int k) {
-    std::size_t tested = 0, failed = 0;
-    std::vector<Coord>& examples = slice_examples[static_cast<std::size_t>(k)];
-    std::uint64_t tunnel[26];
-    for (int j = 0; j < ny; ++j)
-      for (int w = 0; w < W; ++w) {
-        const std::uint64_t A = ~word(j, k, {0, 0, 0}, w) & valid(w, 0);
-        if (!A) continue;
-        std::uint64_t any = 0;
-        for (int n = 0; n < nd; ++n) {
-          const Coord d = forward[n];
-          tunnel[n] = 0;
-          if (j + d.j < 0 || j + d.j >= ny || k + d.k >= nz) continue;
-          const std::uint64_t pairs = A & ~word(j, k, d, w) & valid(w, d.i);
-          tested += static_cast<std::size_t>(std::popcount(pairs));
-          if (!pairs) continue;
-          // u_ax = a + d_ax e_ax and w_ax = b − d_ax e_ax for the axes where d is nonzero.
-          std::uint64_t u[3] = {0, 0, 0}, wt[3] = {0, 0, 0};
-          int axes = 0;
-          for (int ax = 0; ax < 3; ++ax) {
-            if (d[ax] == 0) continue;
-            Coord e{0, 0, 0};
-            e[ax] = d[ax];
-            u[axes] = word(j, k, e, w);
-            wt[axes] = word(j, k, d - e, w);
-            ++axes;
-          }
-          std::uint64_t t;
-          if (axes == 2) {
-            t = pairs & u[0] & u[1];
-          } else {
-            t = pairs & (u[0] | (wt[1] & wt[2])) & (u[1] | (wt[0] & wt[2])) &
-                (u[2] | (wt[0] & wt[1]));
-          }
-          tunnel[n] = t;
-          any |= t;
-          failed += static_cast<std::size_t>(std::popcount(t));
-        }
-        for (std::uint64_t m = any; m && examples.size() < max_examples; m &= m - 1) {
-          const int bit = std::countr_zero(m);
-          for (int n = 0; n < nd && examples.size() < max_examples; ++n)
-            if (tunnel[n] >> bit & 1) examples.push_back(Coord{64 * w + bit, j, k} + box.base);
-        }
-      }
-    slice_tested[static_cast<std::size_t>(k)] = tested;
-    slice_failed[static_cast<std::size_t>(k)] = failed;
-  });
+  detail::tunnels26_words(
+      nx, ny, nz, box.base, [&](int j, int k, int w) { return bits[row_of(j, k) * W + w]; },
+      forward, slice_tested, slice_failed, slice_examples, max_examples);
 }
 
 /// tunnels26: unordered pairs (a, b) of points of Z^3 − O that are 26- but not 6-adjacent and
@@ -730,11 +512,7 @@ void tunnels26_words(const Box& box, std::uint8_t set, const std::vector<Coord>&
 /// one thread; otherwise tunnels26_words does the same tests 64 voxels at a time, in parallel.
 CheckResult check_tunnels26(const Box& box, std::uint8_t set, const std::string& name,
                             const std::string& what, bool serial, std::size_t max_examples) {
-  std::vector<Coord> forward;  // non-6 offsets with first nonzero of (k, j, i) positive
-  for (int q = 6; q < 26; ++q) {
-    const Coord o = kOffsets26[q];
-    if (o.k > 0 || (o.k == 0 && (o.j > 0 || (o.j == 0 && o.i > 0)))) forward.push_back(o);
-  }
+  const std::vector<Coord> forward = detail::tunnel_forward_offsets();
   auto in_o = [&](Coord c) {  // in X
     return box.contains(c) && (box.flags[box.idx(c.i, c.j, c.k)] & set);
   };
@@ -781,16 +559,8 @@ CheckResult check_tunnels26(const Box& box, std::uint8_t set, const std::string&
     for (int k = 0; k < box.nz; ++k) slice(k);
   else
     tunnels26_words(box, set, forward, slice_tested, slice_failed, slice_examples, max_examples);
-  std::size_t failed = 0, tested = 0;
-  std::vector<Coord> examples;
-  for (int k = 0; k < box.nz; ++k) {
-    failed += slice_failed[k];
-    tested += slice_tested[k];
-    for (Coord c : slice_examples[k])
-      if (examples.size() < max_examples) examples.push_back(c);
-  }
-  return make_result(name, tested, failed, std::move(examples),
-                     std::to_string(failed) + " 26-steps cross " + what);
+  return detail::tunnels_result(name, what, slice_tested, slice_failed, slice_examples,
+                                max_examples);
 }
 
 /// Everything local to one surface point, computed in one parallel pass.
@@ -817,53 +587,6 @@ CheckResult mba_result(std::string name, const Box& box, const std::vector<Point
 }
 
 }  // namespace
-
-/// Memo of the 3×3×3 predicates: the results are pure functions of a 26-bit neighbourhood, and
-/// a surface repeats few distinct neighbourhoods, so a direct-mapped table per thread turns most
-/// component floods into one lookup. Bits of the value: see s_results / o_results below.
-class NbMemo {
- public:
-  NbMemo() : m_keys(kSize, 0), m_values(kSize, 0) {}
-  template <class F>
-  std::uint16_t get(NbMask key, F&& compute) {
-    const std::size_t slot = (key * 0x9E3779B1u) >> (32 - kBits);
-    const std::uint32_t tagged = key | 0x80000000u;  // never 0: empty slots hold 0
-    if (m_keys[slot] != tagged) {
-      m_keys[slot] = tagged;
-      m_values[slot] = compute(key);
-    }
-    return m_values[slot];
-  }
-
- private:
-  static constexpr int kBits = 14;
-  static constexpr std::size_t kSize = std::size_t{1} << kBits;
-  std::vector<std::uint32_t> m_keys;
-  std::vector<std::uint16_t> m_values;
-};
-
-/// Functions of S ∩ N*26(p): bit 0 mr(26,6), bit 1 mr(6,26), bits 2-5 mba(26,6) class, bits 6-9
-/// mba(6,26) class.
-std::uint16_t s_results(NbMask S) {
-  const auto& t = detail::nb_tables();
-  const NbMask Sbar = ~S & t.n26;
-  std::uint16_t v = 0;
-  if (detail::is_mr_surface_point(S, Connectivity::TwentySix)) v |= 1;
-  if (detail::is_mr_surface_point(S, Connectivity::Six)) v |= 2;
-  v |= static_cast<std::uint16_t>(
-      static_cast<int>(detail::mba_class(detail::t26(S), detail::t6(Sbar))) << 2);
-  v |= static_cast<std::uint16_t>(
-      static_cast<int>(detail::mba_class(detail::t6(S), detail::t26(Sbar))) << 6);
-  return v;
-}
-
-/// Functions of O ∩ N*26(p): bit 0 simple(26,6), bit 1 simple(6,26).
-std::uint16_t o_results(NbMask O) {
-  std::uint16_t v = 0;
-  if (detail::is_simple(O, Connectivity::TwentySix)) v |= 1;
-  if (detail::is_simple(O, Connectivity::Six)) v |= 2;
-  return v;
-}
 
 std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
                                       const CheckOptions& options) {

@@ -112,30 +112,33 @@ std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId obj
                                       const CheckOptions& options = {});
 
 /// check_object for a packed scene (labels from classify_packed with the border of interest):
-/// the same results as check_object on the dense form, i.e. on
-/// classify(to_scene(scene), border), every field equal (names, pass, counts, fractions, the
-/// same first examples in linear order, histograms, details). Only `object`'s voxels (its
-/// BoxBits) and their labels are read; other objects count as Z^3 − O.
+/// the same results as check_object on the dense form, i.e. on classify(to_scene(scene),
+/// border), every field equal (names, pass, counts, fractions, the same first examples in
+/// linear order, histograms, details). Only `object`'s voxels (its BoxBits, whose box may be
+/// larger than the object) and their labels are read; other objects count as Z^3 − O.
 ///
-/// Works on the bounding box of O grown by one (B voxels), never on the whole grid:
-/// - O and S as row-aligned bit planes of the box: 2 bits per box voxel (I = O ∧ ¬S, Z^3 − S
-///   = ¬S are formed word by word); the 3×3×3 predicates, touches-inside, well_composed and
-///   the tunnel checks run on these words, 64 voxels at a time, per slice in parallel (TBB)
-///   with the memo tables of the dense form (2 × 96 KiB per thread).
-/// - o6_connected, separating(α) and separating_components(α) use union-find on the row runs
-///   of O, S and Z^3 − S (no per-voxel label): 8 bytes per run plus 4 bytes per run and
-///   connectivity for the union-find and the component numbers; the graph of S-components and
-///   complement components of separating_components is built from adjacent runs (16 bytes per
-///   edge).
-/// Memory: B / 4 bytes + 16 · (runs of Z^3 − S + runs of S) + 12 · (runs of O, freed before the
-/// others) + small per-slice buffers (the first max_examples failures of each check);
-/// e.g. a 1024^3 box ≈ 270 MiB plus ~16 bytes per row of the box and surface crossing.
-/// Time: O(B / 64 + |S| + runs), the per-point work in parallel; deterministic.
+/// Works on the bounding box of O grown by one (B voxels, nz slices of ny rows), never on the
+/// whole grid:
+/// - O and S as bit planes of that box (row-aligned 64-bit words: 2 bits per box voxel, the
+///   only per-voxel structure; I = O ∧ ¬S and Z^3 − S = ¬S are formed word by word). The
+///   3×3×3 predicates (touches-inside, mr, mba_class, simple) take each surface point's
+///   neighbourhood bits from the words of its 9 rows and go through the dense form's per-thread
+///   memo tables; well_composed and the tunnel checks test 64 voxels per word step.
+/// - o6_connected, separating(α) and separating_components(α) use union-find on row runs (of O;
+///   of Z^3 − S for both α; of S) instead of per-voxel labels. The graph of S-components and
+///   complement components of separating_components is built from adjacent runs, and each
+///   surface point finds its α-neighbours' components by walking the runs of its 9 rows.
+/// Memory (bytes): B / 4 (planes) + 16 · rows + 20 · runs(Z^3 − S) + 16 · runs(S) + 8 · edges,
+/// before that 8 · rows + 16 · runs(O) for o6_connected (freed), plus 192 KiB of memo per thread
+/// and at most 17 · max_examples coordinates per slice. Runs are about rows + 2 · |S| / (mean
+/// run length of S), so a 1024^3 box needs ~270 MiB of planes plus tens of MiB of runs.
+/// Time: O(B / 64 + |S| + runs); per slice in parallel (TBB) but for the union-find and the
+/// component-graph DFS; deterministic (per-slice results merged in slice order).
 ///
-/// With `reference` it builds the dense ClassifiedScene of O's bounding box (3 bytes per box
-/// voxel: ids and labels) and runs the dense reference check_object on it (coordinates mapped
-/// back), so tests can compare the packed code with the plain serial implementation; not for
-/// large scenes.
+/// With `reference`, builds the dense ClassifiedScene of O's bounding box (3 bytes per box
+/// voxel: ids and labels) and runs the dense check_object with `reference` on it (examples
+/// mapped back to scene coordinates): the plain serial implementation, for tests; not for large
+/// scenes.
 /// \throws InvalidInput if the label grid does not match the scene grid, the object is 0, not
 /// in the scene or has no voxels, lies outside the grid, or one of its voxels is labelled empty.
 std::vector<CheckResult> check_object(const PackedScene& scene, const LabelGrid2& labels,
