@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "support/process.hpp"
+#include "support/shared_meshes.hpp"
 #include "vox/io/points.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/render/image.hpp"
@@ -21,54 +23,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
+using test::RunResult;
+using test::TempDir;
+using test::write_bytes;
 
 /// Run the vox program with arguments (shell-quoted by the caller), capturing both streams.
 RunResult vox(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir = fs::temp_directory_path() / ("vox_cli_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path o = dir / ("out" + std::to_string(counter));
-  const fs::path e = dir / ("err" + std::to_string(counter++));
-  const std::string cmd =
-      std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
-  RunResult r;
-  const int raw = std::system(cmd.c_str());
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  auto slurp = [](const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  };
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
+  static const TempDir scratch("vox_cli_test");
+  return test::run_shell(std::string(VOX_CLI) + " " + args, scratch.path());
 }
 
-class TempDir {
- public:
-  TempDir() {
-    m_path = fs::temp_directory_path() /
-             ("vox_cli_" + std::to_string(::getpid()) + "_" + std::to_string(s_n++));
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  fs::path operator/(const std::string& s) const { return m_path / s; }
-  std::size_t file_count() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(m_path), {}));
-  }
-
- private:
-  fs::path m_path;
-  static inline int s_n = 0;
-};
-
-void write_text(const fs::path& p, const std::string& s) {
-  std::ofstream(p, std::ios::binary) << s;
+std::size_t file_count(const fs::path& dir) {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), {}));
 }
 
 int line_count(const std::string& s) {
@@ -87,7 +53,7 @@ void expect_clean_failure(const std::string& input, const std::string& what) {
   EXPECT_NE(r.err.find(what), std::string::npos)
       << "error does not name '" << what << "': " << r.err;
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(t.file_count(), 0u) << "a temporary file was left behind";
+  EXPECT_EQ(file_count(t.path()), 0u) << "a temporary file was left behind";
 }
 
 TEST(CliBadInput, MissingPath) {
@@ -96,38 +62,37 @@ TEST(CliBadInput, MissingPath) {
 
 TEST(CliBadInput, UnknownExtension) {
   TempDir t;
-  write_text(t / "mesh.xyz", "1 2 3\n");
+  write_bytes(t / "mesh.xyz", "1 2 3\n");
   expect_clean_failure((t / "mesh.xyz").string(), "mesh.xyz");
 }
 
 TEST(CliBadInput, EmptyFile) {
   TempDir t;
-  write_text(t / "empty.off", "");
+  write_bytes(t / "empty.off", "");
   expect_clean_failure((t / "empty.off").string(), "empty.off");
 }
 
 TEST(CliBadInput, TruncatedFile) {
   TempDir t;
-  write_text(t / "cut.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n");
+  write_bytes(t / "cut.off", "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n");
   expect_clean_failure((t / "cut.off").string(), "cut.off");
 }
 
 TEST(CliBadInput, NanCoordinates) {
   TempDir t;
-  write_text(t / "nan.obj",
-             "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
+  write_bytes(t / "nan.obj",
+              "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n");
   expect_clean_failure((t / "nan.obj").string(), "nan.obj");
 }
 
 TEST(CliBadInput, SharedBadMeshes) {
-  const fs::path dir = VOX_SHARED_MESHES;
-  if (!fs::exists(dir)) GTEST_SKIP() << "shared meshes not found at " << dir;
+  if (!test::have_shared_meshes())
+    GTEST_SKIP() << "shared meshes not found at " << VOX_SHARED_MESHES;
   int n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind("bad_", 0) != 0) continue;
+  for (const fs::path& path : test::bad_shared_meshes()) {
+    const std::string name = path.filename().string();
     SCOPED_TRACE(name);
-    expect_clean_failure(e.path().string(), name);
+    expect_clean_failure(path.string(), name);
     ++n;
   }
   EXPECT_GE(n, 5);
@@ -170,10 +135,10 @@ TEST(CliBadInput, BadOptionValues) {
 
 TEST(CliVoxelize, WritesVolumeThatReadsBack) {
   TempDir t;
-  write_text(t / "box.off",
-             "OFF\n8 12 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n0 0 4\n4 0 4\n4 4 4\n0 4 4\n"
-             "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
-             "3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
+  write_bytes(t / "box.off",
+              "OFF\n8 12 0\n0 0 0\n4 0 0\n4 4 0\n0 4 0\n0 0 4\n4 0 4\n4 4 4\n0 4 4\n"
+              "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n"
+              "3 2 3 7\n3 2 7 6\n3 1 2 6\n3 1 6 5\n3 0 4 7\n3 0 7 3\n");
   const RunResult r = vox("voxelize '" + (t / "box.off").string() + "' --voxel-size 0.5 -o '" +
                           (t / "box.vol").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/process.hpp"
 #include "vox/io/points.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/mesh/mesh.hpp"
@@ -21,17 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunOut {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using RunOut = test::RunResult;
+using test::slurp;
 
 class ConvertCli : public ::testing::Test {
  protected:
@@ -44,15 +36,7 @@ class ConvertCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir); }
   RunOut vox(const std::string& args) {
-    const fs::path o = dir / "stdout", e = dir / "stderr";
-    const std::string cmd =
-        std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
-    RunOut r;
-    const int raw = std::system(cmd.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return test::run_shell(std::string(VOX_CLI) + " " + args, dir);
   }
   std::string p(const std::string& name) const { return (dir / name).string(); }
   fs::path dir;

@@ -19,6 +19,7 @@
 #include "conjecture/shapes.hpp"
 #include "conjecture/study.hpp"
 #include "conjecture/sweep.hpp"
+#include "support/files.hpp"
 #include "vox/io/points.hpp"
 #include "vox/io/volume.hpp"
 
@@ -27,28 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    m_path = fs::temp_directory_path() /
-             ("vox_conj_" + std::to_string(::getpid()) + "_" + std::to_string(s_n++));
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  const fs::path& path() const { return m_path; }
-  fs::path operator/(const std::string& s) const { return m_path / s; }
-
- private:
-  fs::path m_path;
-  static inline int s_n = 0;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::slurp;
+using test::TempDir;
 
 Scene make_scene(std::array<int, 3> dims, const std::function<bool(int, int, int)>& in) {
   GridSpec g;

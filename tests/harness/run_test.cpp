@@ -15,28 +15,16 @@
 #include <string>
 
 #include "runner.hpp"
+#include "support/process.hpp"
 
 namespace vox::harness {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void spit(const fs::path& p, const std::string& s) {
-  std::ofstream out(p, std::ios::binary);
-  out << s;
-}
-
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using Result = test::RunResult;
+using test::slurp;
+using test::write_bytes;
 
 class HarnessRun : public ::testing::Test {
  protected:
@@ -50,19 +38,11 @@ class HarnessRun : public ::testing::Test {
   void TearDown() override { fs::remove_all(m_dir); }
 
   Result vox(const std::string& args) {
-    const fs::path o = m_dir / "stdout", e = m_dir / "stderr";
-    const std::string cmd =
-        std::string(VOX_CLI) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int raw = std::system(cmd.c_str());
-    Result r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(o);
-    r.err = slurp(e);
-    return r;
+    return test::run_shell(std::string(VOX_CLI) + " " + args, m_dir);
   }
   fs::path write_config(const std::string& name, const std::string& text) {
     const fs::path p = m_dir / name;
-    spit(p, text);
+    write_bytes(p, text);
     return p;
   }
   fs::path m_dir;
@@ -184,12 +164,12 @@ TEST_F(HarnessRun, ResumeSkipsFinishedCellsAndKeepsFilesIdentical) {
   // A crash after 5 cells: the file holds 5 rows; the re-run computes the other 3.
   Table t = read_csv(out / "cells.csv");
   t.rows.erase(t.rows.begin() + 2, t.rows.begin() + 5);
-  spit(out / "cells.csv", to_csv(t));
+  write_bytes(out / "cells.csv", to_csv(t));
   r = vox("run " + cfg.string() + " --out " + out.string() + " --no-plots --quiet");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("(3 computed, 5 already finished)"), std::string::npos) << r.out;
   const std::string full = without_timings(out / "cells.csv");
-  spit(m_dir / "expected.csv", csv);
+  write_bytes(m_dir / "expected.csv", csv);
   EXPECT_EQ(full, without_timings(m_dir / "expected.csv"));
   EXPECT_EQ(images(out), imgs);
 

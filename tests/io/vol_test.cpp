@@ -8,50 +8,17 @@
 #include <random>
 #include <string>
 
+#include "support/files.hpp"
 #include "vox/io/volume.hpp"
 
 namespace vox {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_path =
-        fs::temp_directory_path() / ("vox_vol_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  fs::path operator/(const std::string& name) const { return m_path / name; }
-  const fs::path& path() const { return m_path; }
-
- private:
-  fs::path m_path;
-};
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
-template <class E, class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return {};
-}
+using test::error_of;
+using test::slurp;
+using test::TempDir;
+using test::write_bytes;
 
 /// A scene with a few objects and awkward world parameters.
 Scene sample_scene() {
@@ -95,7 +62,7 @@ TEST(Vol, HeaderMatchesDGtalWriterLayout) {
   TempDir dir;
   const Scene s = sample_scene();
   write_vol(dir / "a.vol", s);
-  const std::string bytes = read_bytes(dir / "a.vol");
+  const std::string bytes = slurp(dir / "a.vol");
   const std::string expected_header =
       "Center-X: 3\nCenter-Y: 2\nCenter-Z: 1\nX: 7\nY: 5\nZ: 3\nVoxel-Size: 1\nAlpha-Color: 0\n"
       "Voxel-Endian: 0\nInt-Endian: 0123\nVersion: 2\nVox-Labels: object-id\n"
@@ -168,7 +135,7 @@ TEST(Vol, TruncatedOrCorruptFilesThrowNamingTheFile) {
   const Scene s = sample_scene();
   write_vol(dir / "r.vol", s);
   write_vol(dir / "z.vol", s, {.compress = true});
-  const std::string raw = read_bytes(dir / "r.vol"), zipped = read_bytes(dir / "z.vol");
+  const std::string raw = slurp(dir / "r.vol"), zipped = slurp(dir / "z.vol");
   const std::size_t zhead = zipped.find("\n.\n") + 3;
   const std::string head = raw.substr(0, raw.find("\n.\n") + 3);
   auto replace = [](std::string text, const std::string& from, const std::string& to) {
@@ -219,11 +186,11 @@ TEST(Vol, WriteRejectsIdsAbove255AndKeepsOldFile) {
   TempDir dir;
   Scene s = sample_scene();
   write_vol(dir / "a.vol", s);
-  const std::string before = read_bytes(dir / "a.vol");
+  const std::string before = slurp(dir / "a.vol");
   s.ids[3] = 256;
   const std::string msg = error_of<InvalidInput>([&] { write_vol(dir / "a.vol", s); });
   EXPECT_NE(msg.find("256"), std::string::npos) << msg;
-  EXPECT_EQ(read_bytes(dir / "a.vol"), before);
+  EXPECT_EQ(slurp(dir / "a.vol"), before);
   EXPECT_THROW(write_vol(dir / "no/such/dir/a.vol", sample_scene()), IoError);
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir.path())) files += e.is_regular_file();
@@ -243,7 +210,7 @@ TEST(Vol, EveryTruncationOrByteFlipFailsCleanly) {
   std::mt19937 g(8);
   for (bool compress : {false, true}) {
     write_vol(dir / "full.vol", s, {.compress = compress});
-    const std::string full = read_bytes(dir / "full.vol");
+    const std::string full = slurp(dir / "full.vol");
     const fs::path p = dir / "cut.vol";
     auto attempt = [&](const std::string& bytes) {
       write_bytes(p, bytes);

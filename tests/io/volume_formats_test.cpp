@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "support/files.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/surface/surface.hpp"
 
@@ -19,32 +20,9 @@ namespace vox {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_path = fs::temp_directory_path() /
-             ("vox_volfmt_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  fs::path operator/(const std::string& name) const { return m_path / name; }
-
- private:
-  fs::path m_path;
-};
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using test::slurp;
+using test::TempDir;
+using test::write_bytes;
 
 /// Random ids on an awkward grid; `max_id` up to 65535.
 Scene random_scene(std::array<int, 3> dims, unsigned max_id, unsigned seed) {
@@ -147,7 +125,7 @@ TEST(VolumeFormats, CrossFormatChainIsTheIdentity) {
   const char* chain[] = {"0.vol", "1.binvox", "2.nrrd", "3.vti", "4.raw", "5.vol"};
   for (int n = 1; n < 6; ++n) write_volume(dir / chain[n], read_volume(dir / chain[n - 1]).scene);
   EXPECT_EQ(read_volume(dir / "5.vol").scene.ids, s.ids);
-  EXPECT_EQ(read_bytes(dir / "5.vol"), read_bytes(dir / "0.vol"));
+  EXPECT_EQ(slurp(dir / "5.vol"), slurp(dir / "0.vol"));
 }
 
 TEST(VolumeFormats, BinvoxPadsNonCubicGridsAndSaysSo) {
@@ -194,7 +172,7 @@ TEST(VolumeFormats, BinvoxHandWrittenLayoutIsYFastest) {
     w.ids.at(c.voxel) = 1;
     w.recount();
     write_volume(dir / "w.binvox", w);
-    EXPECT_EQ(read_bytes(dir / "w.binvox"), bytes);
+    EXPECT_EQ(slurp(dir / "w.binvox"), bytes);
   }
 }
 
@@ -367,7 +345,7 @@ TEST(VolumeFormats, EveryTruncationFailsAndByteFlipsNeverCrash) {
       SCOPED_TRACE(to_string(f) + (compress ? " compressed" : ""));
       const fs::path full = dir / named("full", f);
       write_volume(full, s, {.compress = compress});
-      const std::string bytes = read_bytes(full);
+      const std::string bytes = slurp(full);
       const fs::path p = dir / named("cut", f);
       if (f == VolumeFormat::Raw)
         fs::copy_file(full.string() + ".json", p.string() + ".json",
@@ -395,7 +373,7 @@ TEST(VolumeFormats, RawSidecarDefectsAreNamed) {
   TempDir dir;
   const Scene s = random_scene({3, 2, 2}, 2, 4);
   write_volume(dir / "r.raw", s);
-  const std::string side = read_bytes(dir / "r.raw.json");
+  const std::string side = slurp(dir / "r.raw.json");
   auto with = [&](const std::string& from, const std::string& to) {
     std::string t = side;
     t.replace(t.find(from), from.size(), to);

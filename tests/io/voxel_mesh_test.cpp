@@ -12,6 +12,7 @@
 #include <set>
 #include <tuple>
 
+#include "support/files.hpp"
 #include "vox/io/voxel_mesh.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/voxelize/voxelize.hpp"
@@ -20,6 +21,7 @@ namespace vox {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
 Scene from_mask(const Grid3<std::uint8_t>& m, ObjectId id = 1) {
   Scene s;
@@ -164,19 +166,6 @@ TEST(VoxelMesh, EdgeContactGivesAFourFaceEdge) {
   EXPECT_TRUE(rep.is_closed());
   EXPECT_GT(rep.nonmanifold_edges, 0u);
 }
-
-class TempDir {
- public:
-  TempDir() {
-    m_path = fs::temp_directory_path() / ("vox_vmesh_" + std::to_string(::getpid()));
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  fs::path operator/(const std::string& n) const { return m_path / n; }
-
- private:
-  fs::path m_path;
-};
 
 TEST(VoxelMesh, WrittenMeshesValidateAndRevoxelizeToTheSameVoxels) {
   TempDir dir;

@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "support/files.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
 
@@ -18,41 +19,9 @@ namespace vox {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_path = fs::temp_directory_path() /
-             ("vox_mesh_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(m_path);
-    fs::create_directories(m_path);
-  }
-  ~TempDir() { fs::remove_all(m_path); }
-  fs::path operator/(const std::string& name) const { return m_path / name; }
-  const fs::path& path() const { return m_path; }
-
- private:
-  fs::path m_path;
-};
-
-void write_bytes(const fs::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary);
-  out << bytes;
-}
-
-/// Message of the exception `f` throws as E; fails the test if it throws nothing.
-template <class E, class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return {};
-}
+using test::error_of;
+using test::TempDir;
+using test::write_bytes;
 
 /// A mesh whose coordinates need all 17 significant digits.
 TriangleMesh awkward_mesh() {

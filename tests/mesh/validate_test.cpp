@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "support/shared_meshes.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
 
@@ -147,21 +148,16 @@ fs::path shared(const char* name) {
   return fs::path(VOX_SHARED_MESHES) / name;
 }
 
-#define SKIP_WITHOUT_SHARED_MESHES()        \
-  if (!fs::is_directory(VOX_SHARED_MESHES)) \
+#define SKIP_WITHOUT_SHARED_MESHES() \
+  if (!test::have_shared_meshes())   \
   GTEST_SKIP() << "shared meshes not found at " << VOX_SHARED_MESHES
 
 TEST(ValidateShared, GoodMeshesAreWatertight) {
   SKIP_WITHOUT_SHARED_MESHES();
   int checked = 0;
-  for (const auto& e : fs::directory_iterator(VOX_SHARED_MESHES)) {
-    const std::string name = e.path().filename().string();
-    const std::string ext = e.path().extension().string();
-    if (name.rfind("bad_", 0) == 0 ||
-        (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply"))
-      continue;
-    SCOPED_TRACE(name);
-    const MeshReport r = validate(read_mesh(e.path()));
+  for (const fs::path& path : test::closed_shared_meshes()) {
+    SCOPED_TRACE(path.filename().string());
+    const MeshReport r = validate(read_mesh(path));
     EXPECT_TRUE(r.is_watertight()) << r.defects();
     EXPECT_GT(r.signed_volume, 0.0);
     EXPECT_EQ(r.components, 1u);

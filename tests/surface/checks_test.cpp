@@ -7,7 +7,7 @@
 #include <random>
 #include <set>
 
-#include "surface/surface_oracles.hpp"
+#include "support/surface_oracles.hpp"
 #include "vox/core/error.hpp"
 #include "vox/surface/surface.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "surface/surface_oracles.hpp"
+#include "support/surface_oracles.hpp"
 #include "vox/core/error.hpp"
 #include "vox/surface/surface.hpp"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "surface/surface_oracles.hpp"
+#include "support/surface_oracles.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/voxelize/voxelize.hpp"
 

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "voxelize/voxelize_shapes.hpp"
+#include "support/shared_meshes.hpp"
+#include "support/voxelize_shapes.hpp"
 
 namespace vox {
 namespace {
@@ -142,15 +143,8 @@ TEST(FastVoxelize, BitsOfStabbingAndPerVoxelAreTheirMasks) {
 }
 
 TEST(SharedMeshes, FastMatchesStabbingAndOracleOnEveryClosedMesh) {
-  const std::filesystem::path dir = VOX_SHARED_MESHES;
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no shared meshes at " << dir;
-  std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    const std::string name = e.path().filename().string(), ext = e.path().extension().string();
-    if (name.rfind("bad_", 0) == 0) continue;  // broken on purpose
-    if (ext == ".obj" || ext == ".off" || ext == ".stl" || ext == ".ply") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  if (!test::have_shared_meshes()) GTEST_SKIP() << "no shared meshes at " << VOX_SHARED_MESHES;
+  const std::vector<std::filesystem::path> files = test::closed_shared_meshes();
   ASSERT_FALSE(files.empty());
   for (const auto& path : files) {
     const TriangleMesh mesh = read_mesh(path);
