@@ -35,6 +35,10 @@ enum class Border : int {
   Six = 6,        ///< border6: points of O 6-adjacent to Z^3 − O (the paper's S)
   TwentySix = 26  ///< border26: points of O 26-adjacent to Z^3 − O
 };
+/// "6", "26" (config files and command lines).
+const char* to_string(Border border);
+/// Inverse of to_string. \throws InvalidInput naming the valid values.
+Border parse_border(const std::string& text);
 
 /// Scene ids plus labels. Z^3 − O is taken per object: a voxel of object A next to a voxel of
 /// object B is on A's surface (B is not A), so every object has its own closed surface.

@@ -50,6 +50,10 @@ enum class VoxelizeMethod {
              ///< columns, exact crossing decisions (reference)
   PerVoxel   ///< CGAL::Side_of_triangle_mesh per voxel centre (slow oracle)
 };
+/// "fast", "stabbing", "per-voxel" (config files and command lines).
+const char* to_string(VoxelizeMethod method);
+/// Inverse of to_string. \throws InvalidInput naming the valid values.
+VoxelizeMethod parse_voxelize_method(const std::string& text);
 
 /// Occupancy mask of a closed mesh (1 = centre inside or on the mesh). Nested or touching
 /// shells are handled by the winding number (non-zero = inside). Degenerate columns (through
@@ -76,6 +80,10 @@ enum class ComponentPolicy {
   KeepLargest,  ///< keep the largest 6-component of each input, report the dropped voxels
   Fail          ///< an input with more than one 6-component is an error
 };
+/// "keep-all", "keep-largest", "fail" (config files and command lines).
+const char* to_string(ComponentPolicy policy);
+/// Inverse of to_string. \throws InvalidInput naming the valid values.
+ComponentPolicy parse_component_policy(const std::string& text);
 
 /// One input solid of a scene: a mesh (with a name, usually its file) or a primitive.
 struct SceneInput {
