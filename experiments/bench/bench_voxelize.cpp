@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Voxelization throughput: the fast triangle rasterizer (bytes and bits) vs the exact AABB column
 // stabbing vs the per-voxel Side_of_triangle_mesh oracle on an 81 920-face icosphere
-// (subdivision 6) filling an n^3 grid, and a 100 000-face torus at 2048^3 into bits.
+// (subdivision 6) filling an n^3 grid, and a 100 000-face torus at 2048^3 into bits; analytic
+// primitives (the paper's two spheres) by rows vs per voxel (RasterOptions::reference).
 // items_per_second = voxels/s. Arguments: n (grid n × n × n), threads (TBB
 // max_allowed_parallelism). Tree builds and the index-space mapping are inside the timed region:
 // they are part of voxelizing a mesh.
@@ -11,6 +12,8 @@
 #include <tbb/global_control.h>
 
 #include <cstdint>
+#include <map>
+#include <vector>
 
 #include "detail/cgal_types.hpp"
 #include "vox/voxelize/voxelize.hpp"
@@ -123,8 +126,82 @@ void BM_VoxelizePerVoxel(benchmark::State& state) {
   run(state, vox::VoxelizeMethod::PerVoxel);
 }
 
+/// The paper's two spheres (Fig. 6) on the scene grid fitted at n voxels along its longest axis
+/// (z; 2048: 1734 × 1636 × 2050 voxels), each ball rasterized into its own bit grid of the
+/// whole scene, as voxelize_scene<PackedScene> does (allocation and zeroing included).
+/// Args: n, reference (0: by rows, the default; 1: Primitive::contains per voxel of each ball's
+/// index box). All threads. items_per_second = scene voxels/s (both grids).
+const vox::GridSpec& two_spheres_grid(int n) {
+  static std::map<int, vox::GridSpec> grids;
+  auto it = grids.find(n);
+  if (it == grids.end()) {
+    Eigen::AlignedBox3d box;
+    for (const vox::Primitive& p : vox::paper_two_spheres()) box.extend(p.bounds());
+    it = grids.emplace(n, vox::fit_grid(box, {.resolution = n, .max_voxels = std::size_t{1} << 36}))
+             .first;
+  }
+  return it->second;
+}
+
+void BM_RasterizeTwoSpheresBits(benchmark::State& state) {
+  const vox::GridSpec& spec = two_spheres_grid(static_cast<int>(state.range(0)));
+  const vox::RasterOptions options{.reference = state.range(1) != 0};
+  const std::vector<vox::Primitive> balls = vox::paper_two_spheres();
+  std::vector<vox::BitGrid> bits(balls.size());
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < balls.size(); ++b) {
+      bits[b] = vox::BitGrid();  // free the previous grid first (2048: 727 MB each)
+      bits[b] = vox::rasterize_bits(balls[b], spec, options);
+      benchmark::DoNotOptimize(bits[b].words().data());
+    }
+  }
+  std::size_t inside = 0;
+  for (const vox::BitGrid& g : bits) inside += g.count();
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(balls.size() * spec.size()));
+  state.counters["voxels"] = static_cast<double>(spec.size());
+  state.counters["fill"] = static_cast<double>(inside) / static_cast<double>(spec.size());
+}
+
+/// The same into dense byte masks (n ≤ 512: 2 × 161 MB at 512).
+void BM_RasterizeTwoSpheres(benchmark::State& state) {
+  const vox::GridSpec& spec = two_spheres_grid(static_cast<int>(state.range(0)));
+  const vox::RasterOptions options{.reference = state.range(1) != 0};
+  const std::vector<vox::Primitive> balls = vox::paper_two_spheres();
+  std::vector<vox::Grid3<std::uint8_t>> masks(balls.size());
+  for (auto _ : state) {
+    for (std::size_t b = 0; b < balls.size(); ++b) {
+      masks[b] = vox::Grid3<std::uint8_t>();
+      masks[b] = vox::rasterize(balls[b], spec, options);
+      benchmark::DoNotOptimize(masks[b].data().data());
+    }
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(balls.size() * spec.size()));
+}
+
 }  // namespace
 
+BENCHMARK(BM_RasterizeTwoSpheresBits)
+    ->ArgNames({"", "reference"})
+    ->Args({256, 0})
+    ->Args({256, 1})
+    ->Args({512, 0})
+    ->Args({512, 1})
+    ->Args({1024, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RasterizeTwoSpheresBits)
+    ->ArgNames({"", "reference"})
+    ->Args({2048, 0})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_RasterizeTwoSpheres)
+    ->ArgNames({"", "reference"})
+    ->ArgsProduct({{256, 512}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_AllocateMask)->Arg(128)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AabbTreeBuild)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoxelizeFast)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Bit-packed voxelization for large grids: primitives into bits, 6-components on row runs
-// (union-find, no per-voxel label grid), and the packed scene assembly (voxelize_scene's
-// semantics with objects stored as bit boxes).
+// Bit-packed voxelization for large grids: 6-components on row runs (union-find, no per-voxel
+// label grid) and the packed scene assembly (voxelize_scene's semantics with objects stored as
+// bit boxes). Primitives into bits: primitive_raster.cpp.
 #include "voxelize/methods.hpp"
 
 #include <tbb/blocked_range.h>
@@ -126,24 +126,6 @@ void unite_rows(const Runs& R, std::vector<std::uint32_t>& parent, std::size_t r
 }
 
 }  // namespace
-
-BitGrid rasterize_bits(const Primitive& primitive, const GridSpec& spec) {
-  BitGrid bits(spec);
-  if (spec.size() == 0) return bits;
-  std::array<int, 3> lo, hi;
-  detail::primitive_index_box(primitive, spec, lo, hi);
-  if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return bits;
-  const std::size_t sxy = static_cast<std::size_t>(spec.dims[0]) * spec.dims[1];
-  tbb::parallel_for(
-      tbb::blocked_range<int>(lo[2], hi[2] + 1), [&](const tbb::blocked_range<int>& r) {
-        detail::SlabBitWriter out(bits.words().data(), sxy * r.begin(), sxy * r.end());
-        for (int k = r.begin(); k != r.end(); ++k)
-          for (int j = lo[1]; j <= hi[1]; ++j)
-            for (int i = lo[0]; i <= hi[0]; ++i)
-              if (primitive.contains(spec.world(Coord{i, j, k}))) out.set(spec.linear({i, j, k}));
-      });
-  return bits;
-}
 
 std::vector<PackedObject> components6_packed(const BitGrid& mask) {
   const GridSpec& spec = mask.spec();

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The CGAL-free part of voxelization: grid fitting, primitive rasterization, 6-components and
-// scene assembly. Mesh stabbing lives in stabbing.cpp.
+// The CGAL-free part of voxelization: grid fitting, 6-components and scene assembly. Mesh
+// stabbing lives in stabbing.cpp, primitive rasterization in primitive_raster.cpp.
 #include "voxelize/methods.hpp"
 
 #include <tbb/blocked_range.h>
@@ -71,23 +71,6 @@ GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options) 
   const Vec3 centre = box.center();
   for (int a = 0; a < 3; ++a) spec.origin[a] = centre[a] - h * 0.5 * (spec.dims[a] - 1);
   return spec;
-}
-
-Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec) {
-  Grid3<std::uint8_t> mask(spec, 0);
-  if (spec.size() == 0) return mask;
-  std::array<int, 3> lo, hi;
-  detail::primitive_index_box(primitive, spec, lo, hi);
-  if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return mask;
-  tbb::parallel_for(tbb::blocked_range<int>(lo[2], hi[2] + 1),
-                    [&](const tbb::blocked_range<int>& r) {
-                      for (int k = r.begin(); k != r.end(); ++k)
-                        for (int j = lo[1]; j <= hi[1]; ++j)
-                          for (int i = lo[0]; i <= hi[0]; ++i)
-                            if (primitive.contains(spec.world(Coord{i, j, k})))
-                              mask.at({i, j, k}) = 1;
-                    });
-  return mask;
 }
 
 std::pair<Grid3<std::uint32_t>, std::uint32_t> components6(const Grid3<std::uint8_t>& mask) {

@@ -70,10 +70,26 @@ Grid3<std::uint8_t> voxelize_mesh(const TriangleMesh& mesh, const GridSpec& spec
 BitGrid voxelize_mesh_bits(const TriangleMesh& mesh, const GridSpec& spec,
                            VoxelizeMethod method = VoxelizeMethod::Fast);
 
-/// Occupancy mask of an analytic primitive by the same centre rule (Primitive::contains).
-Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec);
-/// rasterize into a bit-packed grid (the same voxels, Primitive::contains at spec.world(c)).
-BitGrid rasterize_bits(const Primitive& primitive, const GridSpec& spec);
+/// How rasterize / rasterize_bits find the voxels (the same voxels either way).
+struct RasterOptions {
+  /// false (default): by rows. Per row (j, k) the x-interval(s) of the centres inside the
+  /// primitive are found analytically in double (ball, ellipsoid, cylinder: a quadratic; box,
+  /// cylinder caps, half-space: slabs; torus: bisection of the row by bounds of its implicit
+  /// function), with a margin that bounds the rounding of Primitive::contains; runs certainly
+  /// inside are filled whole and contains is evaluated only on the voxels within the margin of
+  /// the boundary (one more on each side). O(rows + boundary voxels + filled words).
+  /// true: Primitive::contains at every voxel of the primitive's index box (the reference).
+  bool reference = false;
+};
+
+/// Occupancy mask of an analytic primitive by the same centre rule: voxel c is set iff
+/// primitive.contains(spec.world(c)), exactly (rounding included), for every voxel within one
+/// voxel of primitive.bounds() (every voxel for a half-space); parallel over k (TBB).
+Grid3<std::uint8_t> rasterize(const Primitive& primitive, const GridSpec& spec,
+                              const RasterOptions& options = {});
+/// rasterize into a bit-packed grid (the same voxels), whole words written per run.
+BitGrid rasterize_bits(const Primitive& primitive, const GridSpec& spec,
+                       const RasterOptions& options = {});
 
 enum class ComponentPolicy {
   KeepAll,      ///< every 6-component becomes its own object (default; nothing is lost)
