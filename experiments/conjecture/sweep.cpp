@@ -16,8 +16,10 @@
 #include "vox/exact/exact.hpp"
 #include "vox/io/volume.hpp"
 
-// The harness's CSV table (experiments/harness/runner.hpp) is reused for every file written.
-#include "../harness/runner.hpp"
+// The harness's CSV table and sweep folder (shards, meta.json, resume, merge checks).
+#include "../harness/report.hpp"
+#include "../harness/sweep_dir.hpp"
+#include "../harness/table.hpp"
 
 namespace vox::conjecture {
 
@@ -652,24 +654,8 @@ ShapeRows process_shape(const StudyConfig& cfg, std::size_t order, const ShapeSp
   return out;
 }
 
-std::string meta_json(const StudyConfig& cfg, std::size_t shapes, const std::string& shard) {
-  std::string s = "{\n";
-  auto kv = [&](const std::string& k, const std::string& raw) {
-    s += "  " + json_str(k) + ": " + raw + ",\n";
-  };
-  kv("name", json_str(cfg.name));
-  kv("kind", json_str("conjecture"));
-  kv("description", json_str(cfg.description));
-  kv("config_source", json_str(cfg.source));
-  kv("config_hash", json_str(harness::hex64(harness::fnv1a64(cfg.text))));
-  kv("shapes", std::to_string(shapes));
-  if (!shard.empty()) kv("shard", json_str(shard));
-  kv("git_revision", json_str(harness::git_revision()));
-  kv("build", json_str(harness::build_stamp()));
-  kv("machine", harness::machine_json());
-  kv("config", json_str(cfg.text));
-  s += "  \"date\": " + json_str(harness::utc_date()) + "\n}\n";
-  return s;
+harness::SweepMeta sweep_meta(const StudyConfig& cfg, std::size_t shapes, harness::Shard shard) {
+  return {cfg.name, "conjecture", cfg.description, cfg.source, cfg.text, shapes, shard};
 }
 
 using RowMap = std::map<std::size_t, std::vector<std::vector<std::string>>>;  // by order
@@ -818,26 +804,9 @@ std::size_t write_witnesses(const StudyConfig& cfg, const fs::path& dir, const W
 /// matplotlib exists; VOX_PYTHON overrides the interpreter). A missing plot is a note.
 void plot_thickness(const fs::path& dir, std::vector<std::string>& notes) {
   if (!fs::is_regular_file(dir / "thickness.csv")) return;
-  const fs::path script =
-      fs::path(VOX_CONJECTURE_SOURCE_DIR) / "experiments" / "conjecture" / "plot_thickness.py";
-  auto q = [](const std::string& a) { return "'" + a + "'"; };
-  std::vector<std::string> candidates;
-  if (const char* env = std::getenv("VOX_PYTHON")) candidates.emplace_back(env);
-  candidates.insert(candidates.end(), {"python3", "/usr/bin/python3"});
-  std::string py;
-  for (const auto& c : candidates)
-    if (std::system((q(c) + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) == 0) {
-      py = c;
-      break;
-    }
-  if (py.empty()) {
-    notes.push_back("thickness.png skipped: no python3 with matplotlib (set VOX_PYTHON)");
-    return;
-  }
-  if (std::system((q(py) + " " + q(script.string()) + " " + q((dir / "thickness.csv").string()) +
-                   " >/dev/null")
-                      .c_str()) != 0)
-    notes.push_back("thickness.png: " + script.string() + " failed");
+  harness::run_plot_script(
+      fs::path(VOX_CONJECTURE_SOURCE_DIR) / "experiments" / "conjecture" / "plot_thickness.py",
+      {(dir / "thickness.csv").string()}, "thickness.png", notes);
 }
 
 }  // namespace
@@ -845,38 +814,29 @@ void plot_thickness(const fs::path& dir, std::vector<std::string>& notes) {
 // --- run ------------------------------------------------------------------------------------
 
 StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
-  if (opt.shard_count < 1 || opt.shard_index < 0 || opt.shard_index >= opt.shard_count)
-    throw InvalidInput("--shard: expected I/N with 0 <= I < N");
+  const harness::Shard shard{opt.shard_index, opt.shard_count};
+  shard.check();
   Stopwatch total;
   StudyReport rep;
   rep.notes = cfg.notes;
   const std::vector<ShapeSpec> all = shape_list(cfg);
   std::vector<std::size_t> mine;
   for (std::size_t i = 0; i < all.size(); ++i)
-    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) == opt.shard_index)
-      mine.push_back(i);
+    if (shard.owns(i)) mine.push_back(i);
   rep.shapes = mine.size();
   fs::create_directories(opt.out);
-  const bool sharded = opt.shard_count > 1;
-  const std::string shard =
-      sharded ? std::to_string(opt.shard_index) + "/" + std::to_string(opt.shard_count) : "";
+  const harness::SweepMeta meta = sweep_meta(cfg, all.size(), shard);
 
   Tables tab;
-  const fs::path meta = opt.out / "meta.json";
   if (!opt.force && fs::is_regular_file(opt.out / "shapes.csv")) {
-    const std::string m = fs::is_regular_file(meta) ? harness::slurp(meta) : "";
-    const bool same =
-        harness::meta_field(m, "build") == harness::build_stamp() &&
-        harness::meta_field(m, "config_hash") == harness::hex64(harness::fnv1a64(cfg.text)) &&
-        harness::meta_field(m, "shard").value_or("") == shard;
-    if (same) {
+    if (harness::same_sweep(harness::read_meta(opt.out), meta)) {
       tab.load(opt.out);
     } else {
       rep.notes.push_back((opt.out / "shapes.csv").string() +
                           " was written by another build, config or shard: recomputing");
     }
   }
-  write_file_atomic(meta, meta_json(cfg, all.size(), shard));
+  harness::write_meta(opt.out, meta);
   // Drop rows of shapes that are not finished (an interrupted run) or not in this list.
   std::set<std::size_t> wanted(mine.begin(), mine.end());
   for (auto* m : {&tab.shapes, &tab.cases, &tab.dis})
@@ -918,7 +878,7 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   progress.done();
   tab.write(opt.out);
   for (const auto& [o, rs] : tab.cases) rep.cases += rs.size();
-  if (!sharded && !rep.stopped_by_time) {
+  if (!shard.sharded() && !rep.stopped_by_time) {
     rep.witnesses = write_witnesses(cfg, opt.out, opt.witness_hook, opt.progress);
     write_file_atomic(opt.out / "summary.md", study_summary(cfg, opt.out));
     plot_thickness(opt.out, rep.notes);
@@ -929,15 +889,10 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
 
 void merge_study(const StudyConfig& cfg, const fs::path& out, const std::vector<fs::path>& shards,
                  const WitnessHook& hook) {
-  if (shards.empty()) throw InvalidInput("merge: no shard folder given");
+  harness::check_shards(shards, harness::hex64(harness::fnv1a64(cfg.text)));
   Tables tab;
-  const std::string hash = harness::hex64(harness::fnv1a64(cfg.text));
   fs::create_directories(out);
   for (const auto& d : shards) {
-    const fs::path m = d / "meta.json";
-    if (!fs::is_regular_file(m)) throw IoError(m.string() + ": not found (not a shard folder)");
-    if (harness::meta_field(harness::slurp(m), "config_hash") != hash)
-      throw InvalidInput(d.string() + ": written for another config (config_hash differs)");
     Tables t;
     t.load(d);
     tab.shapes.merge(t.shapes);
@@ -945,12 +900,11 @@ void merge_study(const StudyConfig& cfg, const fs::path& out, const std::vector<
     tab.dis.merge(t.dis);
   }
   const std::vector<ShapeSpec> list = shape_list(cfg);
-  for (std::size_t i = 0; i < list.size(); ++i)
-    if (!tab.shapes.count(i))
-      throw InvalidInput("merge: shape " + std::to_string(i) + " (" + list[i].id() +
-                         ") is in no shard folder");
+  harness::check_complete(
+      list.size(), [&](std::size_t i) { return tab.shapes.count(i) > 0; }, "shapes",
+      [&](std::size_t i) { return std::to_string(i) + " (" + list[i].id() + ")"; });
   tab.write(out);
-  write_file_atomic(out / "meta.json", meta_json(cfg, list.size(), ""));
+  harness::write_meta(out, sweep_meta(cfg, list.size(), {}));
   write_witnesses(cfg, out, hook, false);
   write_file_atomic(out / "summary.md", study_summary(cfg, out));
   std::vector<std::string> notes;

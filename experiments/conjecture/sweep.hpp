@@ -2,7 +2,8 @@
 #pragma once
 /// \file `vox conjecture CONFIG`: the conjecture study as a resumable, shardable sweep over
 /// (shape, view) cases (docs/conjecture.md). Output folder:
-///   meta.json         config text and hash, git revision, build, machine, date (as `vox run`)
+///   meta.json         config text and hash, git revision, build, versions, machine, date: the
+///                     same keys as `vox run` (experiments/harness/sweep_dir.hpp; cells = shapes)
 ///   shapes.csv        one row per shape: family, parameters, the hypotheses it satisfies and
 ///                     every predicate (check_list)
 ///   cases.csv         one row per (shape, view): points tested, per disagreement kind its

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "config.hpp"
-#include "runner.hpp"
+#include "table.hpp"
 #include "vox/camera/camera.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/visibility/visibility.hpp"

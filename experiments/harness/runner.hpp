@@ -10,13 +10,15 @@
 ///   images/     <cell_key>.png per cell (splatted visible points), panels <panel>.png
 ///   *.png       plots by experiments/plot.py (from cells.csv only), when matplotlib exists
 /// A shard (`--shard I/N`) writes cells.csv (its cells only), meta.json and images/<key>.png;
-/// `merge` joins shards into exactly what an unsharded run writes.
+/// `merge` joins shards into exactly what an unsharded run writes. The folder itself (shards,
+/// meta.json, resume, merge checks) is sweep_dir.hpp, shared with the conjecture study.
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "config.hpp"
+#include "table.hpp"  // Table, read_csv, to_csv (cells.csv)
 
 namespace vox::harness {
 
@@ -44,15 +46,5 @@ RunReport run_experiment(const Config& config, const RunOptions& options);
 /// configs or do not cover every cell.
 void merge_shards(const std::filesystem::path& out, const std::vector<std::filesystem::path>& dirs,
                   bool plots = true);
-
-/// A CSV table (header + rows of strings), as written to cells.csv.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const;  ///< −1 if absent
-};
-std::string to_csv(const Table& table);
-/// \throws IoError naming the file and line of a malformed row.
-Table read_csv(const std::filesystem::path& path);
 
 }  // namespace vox::harness

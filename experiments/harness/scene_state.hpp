@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// \file Everything the runner loads or caches per scene: the classified scene of a
+/// (scene, grid, voxelizer, border) combination, its surface points and geometry, and per
+/// scene the normals by estimator and the exact references by camera. Cells that share these
+/// axes reuse one SceneState (the sweep keeps them outermost, so one state at a time suffices).
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "vox/camera/camera.hpp"
+#include "vox/exact/exact.hpp"
+#include "vox/render/render.hpp"
+#include "vox/surface/surface.hpp"
+#include "vox/voxelize/voxelize.hpp"
+
+namespace vox::harness {
+
+/// Normals of one estimator on a scene's surface points.
+struct NormalsEntry {
+  std::vector<Vec3> normals;
+  std::size_t fallbacks = 0;
+  double seconds = 0;
+};
+
+/// An exact reference for one camera: flags per surface point and its depth images.
+struct ExactEntry {
+  std::vector<std::uint8_t> flags;
+  DepthImage image, coverage;
+  bool has_coverage = false;
+  double seconds = 0;
+  std::optional<DepthImage> render_image;  ///< at the image frame (images.exact / errors)
+};
+
+/// Everything that depends on (scene, grid, voxelizer, border).
+struct SceneState {
+  std::string key;  ///< scene_key of the cells it serves
+  ClassifiedScene scene;
+  SceneGeometry geometry;
+  SurfacePoints points;
+  std::size_t inside = 0;
+  double t_voxelize = 0, t_classify = 0;
+  std::map<std::string, NormalsEntry> normals;
+  std::unique_ptr<MeshReference> mesh_ref;
+  std::map<std::string, ExactEntry> exact;  ///< by camera label + reference
+};
+
+/// The axes a SceneState depends on, as one string: cells with the same key share a state.
+std::string scene_key(const Cell& cell);
+
+/// Voxelize (or read) and classify the cell's scene. \throws InvalidInput for a refused mesh
+/// (open, unless allow_open) or an empty volume.
+std::unique_ptr<SceneState> build_scene(const Config& config, const Cell& cell);
+
+/// The normals of estimator `name` (NormalSpec syntax), computed once per state.
+const NormalsEntry& normals_of(SceneState& state, const std::string& name);
+
+/// The camera of a camera value on the scene's grid.
+Camera make_camera(const CameraSpec& camera, const GridSpec& grid);
+
+/// Depth image of reference "mesh" or "cubes" at `frame`.
+DepthImage depth_image(SceneState& state, const std::string& reference, const Camera& camera,
+                       const ImageFrame& frame);
+
+/// The exact reference "mesh" or "cubes" for camera value `label`, computed once per state.
+ExactEntry& exact_of(const Config& config, SceneState& state, const std::string& label,
+                     const std::string& reference, const Camera& camera);
+
+}  // namespace vox::harness
