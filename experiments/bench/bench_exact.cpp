@@ -35,7 +35,9 @@ const ExactPrepared& exact_two_spheres(int res) {
     for (auto& prim : vox::paper_two_spheres()) in.push_back({prim.name, prim});
     const auto spec = vox::fit_grid(vox::bounds(in), {.resolution = res});
     vox::VoxelizeReport rep;
-    p->scene = vox::classify(vox::voxelize_scene(in, spec, {}, &rep), vox::Border::Six);
+    auto vz1 = vox::voxelize_scene(in, spec, {});
+    rep = std::move(vz1.report);
+    p->scene = vox::classify(std::move(vz1.scene), vox::Border::Six);
     p->points = vox::surface_points(p->scene);
     p->geometry = vox::SceneGeometry::from(in, rep);
     p->normals =

@@ -28,7 +28,7 @@ const BallScene& ball_scene(int res) {
     slot = std::make_unique<BallScene>();
     slot->inputs = {{"ball", vox::make_ball(vox::Vec3::Zero(), 1.0)}};
     const vox::GridSpec spec = vox::fit_grid(vox::bounds(slot->inputs), {.resolution = res});
-    slot->scene = vox::classify(vox::voxelize_scene(slot->inputs, spec));
+    slot->scene = vox::classify(vox::voxelize_scene(slot->inputs, spec).scene);
     slot->points = vox::surface_points(slot->scene);
   }
   return *slot;

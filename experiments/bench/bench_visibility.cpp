@@ -48,7 +48,9 @@ const Prepared& two_spheres(int res) {
     fit.resolution = res;
     const auto spec = vox::fit_grid(vox::bounds(in), fit);
     vox::VoxelizeReport rep;
-    p->scene = vox::classify(vox::voxelize_scene(in, spec, {}, &rep), vox::Border::Six);
+    auto vz1 = vox::voxelize_scene(in, spec, {});
+    rep = std::move(vz1.report);
+    p->scene = vox::classify(std::move(vz1.scene), vox::Border::Six);
     p->points = vox::surface_points(p->scene);
     p->normals = vox::estimate_normals(p->scene, p->points, vox::NormalSpec::parse("tw:r=2"));
     p->geometry = vox::SceneGeometry::from(in, rep);

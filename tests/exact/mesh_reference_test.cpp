@@ -138,7 +138,9 @@ BallScene ball_scene(const std::vector<Primitive>& prims, int res) {
   for (const auto& p : prims) b.inputs.push_back({p.name, p});
   const GridSpec spec = fit_grid(bounds(b.inputs), {.resolution = res});
   VoxelizeReport rep;
-  b.scene = classify(voxelize_scene(b.inputs, spec, {}, &rep), Border::Six);
+  auto vz1 = voxelize_scene(b.inputs, spec, {});
+  rep = std::move(vz1.report);
+  b.scene = classify(std::move(vz1.scene), Border::Six);
   b.points = surface_points(b.scene);
   b.geometry = SceneGeometry::from(b.inputs, rep);
   return b;

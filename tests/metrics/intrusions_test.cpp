@@ -207,7 +207,9 @@ TEST(Intrusions, BallHeadOnHalfspaceHasNone) {
   std::vector<SceneInput> in{{"ball", make_ball(Vec3::Zero(), 1.0)}};
   const GridSpec spec = fit_grid(bounds(in), {.resolution = 24});
   VoxelizeReport rep;
-  const ClassifiedScene scene = classify(voxelize_scene(in, spec, {}, &rep), Border::Six);
+  auto vz1 = voxelize_scene(in, spec, {});
+  rep = std::move(vz1.report);
+  const ClassifiedScene scene = classify(std::move(vz1.scene), Border::Six);
   const SurfacePoints pts = surface_points(scene);
   const SceneGeometry geo = SceneGeometry::from(in, rep);
   const auto normals = estimate_normals(scene, pts, NormalSpec::parse("true"), &geo);

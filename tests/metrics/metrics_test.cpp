@@ -241,7 +241,9 @@ std::map<std::string, Metrics> two_sphere_metrics(const Camera& cam, const std::
   for (const auto& p : paper_two_spheres()) in.push_back({p.name, p});
   const GridSpec spec = fit_grid(bounds(in), {.resolution = 75});
   VoxelizeReport rep;
-  const ClassifiedScene scene = classify(voxelize_scene(in, spec, {}, &rep), Border::Six);
+  auto vz1 = voxelize_scene(in, spec, {});
+  rep = std::move(vz1.report);
+  const ClassifiedScene scene = classify(std::move(vz1.scene), Border::Six);
   const SurfacePoints pts = surface_points(scene);
   const SceneGeometry geo = SceneGeometry::from(in, rep);
   const auto normals = estimate_normals(scene, pts, NormalSpec::parse("true"), &geo);

@@ -42,7 +42,9 @@ Voxelized voxelize_inputs(std::vector<SceneInput> inputs, int resolution) {
   v.inputs = std::move(inputs);
   const GridSpec spec = fit_grid(bounds(v.inputs), {.resolution = resolution});
   VoxelizeReport report;
-  v.scene = classify(voxelize_scene(v.inputs, spec, {}, &report));
+  auto vz1 = voxelize_scene(v.inputs, spec, {});
+  report = std::move(vz1.report);
+  v.scene = classify(std::move(vz1.scene));
   v.geometry = SceneGeometry::from(v.inputs, report);
   v.points = surface_points(v.scene);
   return v;

@@ -39,8 +39,12 @@ void compare_pipelines(const std::vector<SceneInput>& inputs, int res, const std
   const GridSpec spec = fit_grid(bounds(inputs), {.resolution = res});
   VoxelizeReport dense_rep, packed_rep;
   const SceneOptions so{.components = policy};
-  const Scene dense = voxelize_scene(inputs, spec, so, &dense_rep);
-  const PackedScene packed = voxelize_scene_packed(inputs, spec, so, &packed_rep);
+  auto vz1 = voxelize_scene(inputs, spec, so);
+  dense_rep = std::move(vz1.report);
+  const Scene dense = std::move(vz1.scene);
+  auto vp1 = voxelize_scene<PackedScene>(inputs, spec, so);
+  packed_rep = std::move(vp1.report);
+  const PackedScene packed = std::move(vp1.scene);
   EXPECT_EQ(packed_rep.summary(), dense_rep.summary());
   ASSERT_EQ(packed.objects.size(), dense.objects.size());
   for (std::size_t n = 0; n < dense.objects.size(); ++n) {
@@ -68,7 +72,7 @@ void compare_pipelines(const std::vector<SceneInput>& inputs, int res, const std
     const NormalSpec ns = NormalSpec::parse(est);
     NormalStats ds, ps;
     const std::vector<Vec3> dn = estimate_normals(cs, dp, ns, nullptr, &ds);
-    const std::vector<Vec3> pn = estimate_normals_packed(packed, pp, ns, &ps);
+    const std::vector<Vec3> pn = estimate_normals(packed, pp, ns, nullptr, &ps);
     ASSERT_EQ(pn.size(), dn.size());
     std::size_t diffs = 0;
     for (std::size_t n = 0; n < dn.size(); ++n) diffs += !(pn[n] == dn[n]);  // bit for bit
@@ -76,7 +80,7 @@ void compare_pipelines(const std::vector<SceneInput>& inputs, int res, const std
     EXPECT_EQ(ps.fallbacks, ds.fallbacks) << est;
   }
 
-  const std::vector<Vec3> normals = estimate_normals_packed(packed, pp, NormalSpec::parse("tw"));
+  const std::vector<Vec3> normals = estimate_normals(packed, pp, NormalSpec::parse("tw"));
   const Vec3 mid = spec.world(Vec3(0.5 * spec.dims[0], 0.5 * spec.dims[1], 0.5 * spec.dims[2]));
   const Vec3 eye = spec.world(Vec3(0.3 * spec.dims[0], 0.6 * spec.dims[1], 2.5 * spec.dims[2]));
   for (const Camera& cam :
@@ -137,20 +141,20 @@ TEST(PackedPipeline, ErrorsAreTheDenseErrors) {
                                            {"second", make_ball(Vec3(0.6, 0.5, 0.5), 0.3)}};
   const std::string want = message([&] { voxelize_scene(overlap, spec); });
   EXPECT_NE(want, "no error");
-  EXPECT_EQ(message([&] { voxelize_scene_packed(overlap, spec); }), want);
+  EXPECT_EQ(message([&] { voxelize_scene<PackedScene>(overlap, spec); }), want);
   const TriangleMesh two = concatenate(
       {icosphere(Vec3(0.2, 0.2, 0.2), 0.15, 2), icosphere(Vec3(0.7, 0.7, 0.7), 0.15, 2)});
   const std::vector<SceneInput> split = {{"two", two}};
   const SceneOptions fail{.components = ComponentPolicy::Fail};
-  EXPECT_EQ(message([&] { voxelize_scene_packed(split, spec, fail); }),
+  EXPECT_EQ(message([&] { voxelize_scene<PackedScene>(split, spec, fail); }),
             message([&] { voxelize_scene(split, spec, fail); }));
   const std::vector<SceneInput> tiny = {{"tiny", make_ball(Vec3(0.5, 0.5, 0.5), 1e-4)},
                                         {"big", make_ball(Vec3(0.5, 0.5, 0.5), 0.4)}};
   const GridSpec coarse =
       fit_grid(Eigen::AlignedBox3d(Vec3(0.01, 0.01, 0.01), Vec3(1, 1, 1)), {.resolution = 9});
-  EXPECT_EQ(message([&] { voxelize_scene_packed(tiny, coarse); }),
+  EXPECT_EQ(message([&] { voxelize_scene<PackedScene>(tiny, coarse); }),
             message([&] { voxelize_scene(tiny, coarse); }));
-  EXPECT_THROW(estimate_normals_packed(PackedScene{}, SurfacePoints{}, NormalSpec::parse("pca")),
+  EXPECT_THROW(estimate_normals(PackedScene{}, SurfacePoints{}, NormalSpec::parse("pca")),
                InvalidInput);
 }
 
@@ -188,11 +192,11 @@ TEST(PackedPipeline, ResultsDoNotDependOnThreadCount) {
   for (int threads : {1, 2}) {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                     static_cast<std::size_t>(threads));
-    const PackedScene ps = voxelize_scene_packed(in, spec);
+    const PackedScene ps = voxelize_scene<PackedScene>(in, spec).scene;
     const LabelGrid2 labels = classify_packed(ps);
     (threads == 1 ? p1 : p2) = surface_points(ps, labels);
     (threads == 1 ? one : two) =
-        estimate_normals_packed(ps, threads == 1 ? p1 : p2, NormalSpec::parse("tw"));
+        estimate_normals(ps, threads == 1 ? p1 : p2, NormalSpec::parse("tw"));
   }
   EXPECT_EQ(p1.points, p2.points);
   EXPECT_EQ(one, two);

@@ -12,8 +12,8 @@
 #include <random>
 
 #include "vox/mesh/primitive.hpp"
-#include "vox/surface/surface.hpp"
 #include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
@@ -549,7 +549,7 @@ TEST(FastVisibility, TwoSpheresAt128EqualsReference) {
   FitOptions fit;
   fit.resolution = 128;
   const auto spec = fit_grid(bounds(in), fit);
-  Case c{classify(voxelize_scene(in, spec), Border::Six), {}, {}};
+  Case c{classify(voxelize_scene(in, spec).scene, Border::Six), {}, {}};
   c.points = surface_points(c.scene);
   c.normals = estimate_normals(c.scene, c.points, NormalSpec::parse("tw:r=2"));
   const VisibilityAccel accel(c.scene, c.points, {.mixed_rays = true});

@@ -12,8 +12,8 @@
 
 #include "vox/exact/exact.hpp"
 #include "vox/mesh/primitive.hpp"
-#include "vox/surface/surface.hpp"
 #include "vox/normals/normals.hpp"
+#include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
@@ -38,7 +38,9 @@ struct Fig7 {
     fit.resolution = 50;
     const GridSpec g = fit_grid(bounds(inputs), fit);
     VoxelizeReport report;
-    Scene s = voxelize_scene(inputs, g, {}, &report);
+    auto vz1 = voxelize_scene(inputs, g, {});
+    report = std::move(vz1.report);
+    Scene s = std::move(vz1.scene);
     geometry = SceneGeometry::from(inputs, report);
     far_id = report.inputs[0].objects.at(0);
     scene = classify(std::move(s), Border::Six);

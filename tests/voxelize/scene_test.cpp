@@ -206,9 +206,10 @@ const GridSpec kSceneSpec{{14, 14, 14}, Vec3::Zero(), 1.0};
 
 TEST(VoxelizeScene, KeepAllMakesEachComponentAnObject) {
   VoxelizeReport report;
-  const Scene scene =
-      voxelize_scene({{"boxes.obj", two_boxes()}, {"ball", make_ball(Vec3(10, 3, 3), 1.5)}},
-                     kSceneSpec, {}, &report);
+  auto vz1 = voxelize_scene({{"boxes.obj", two_boxes()}, {"ball", make_ball(Vec3(10, 3, 3), 1.5)}},
+                            kSceneSpec, {});
+  report = std::move(vz1.report);
+  const Scene scene = std::move(vz1.scene);
   ASSERT_EQ(scene.objects.size(), 3u);
   EXPECT_EQ(scene.objects[0].id, 1);
   EXPECT_EQ(scene.objects[0].name, "boxes.obj");
@@ -237,8 +238,10 @@ TEST(VoxelizeScene, KeepAllMakesEachComponentAnObject) {
 
 TEST(VoxelizeScene, KeepLargestDropsTheSmallerComponent) {
   VoxelizeReport report;
-  const Scene scene = voxelize_scene({{"boxes.obj", two_boxes()}}, kSceneSpec,
-                                     {.components = ComponentPolicy::KeepLargest}, &report);
+  auto vz2 = voxelize_scene({{"boxes.obj", two_boxes()}}, kSceneSpec,
+                            {.components = ComponentPolicy::KeepLargest});
+  report = std::move(vz2.report);
+  const Scene scene = std::move(vz2.scene);
   ASSERT_EQ(scene.objects.size(), 1u);
   EXPECT_EQ(scene.objects[0].voxels, 64u);
   EXPECT_EQ(scene.ids.at({10, 10, 10}), 0);
@@ -251,7 +254,8 @@ TEST(VoxelizeScene, FailPolicyRejectsSeveralComponents) {
                               {.components = ComponentPolicy::Fail}),
                InvalidInput);
   const Scene one = voxelize_scene({{"ball", make_ball(Vec3(7, 7, 7), 3)}}, kSceneSpec,
-                                   {.components = ComponentPolicy::Fail});
+                                   {.components = ComponentPolicy::Fail})
+                        .scene;
   EXPECT_EQ(one.objects.size(), 1u);
 }
 

@@ -290,7 +290,7 @@ std::vector<Vec3> LoadedScene::normals(const NormalSpec& spec, NormalStats* stat
   std::vector<Vec3> out;
   const bool packable = spec.kind == NormalSpec::Kind::ThurmerWuthrich;
   if (m_impl->storage == Storage::Packed && packable) {
-    out = estimate_normals_packed(m_impl->packed, m_impl->points, spec, stats);
+    out = estimate_normals(m_impl->packed, m_impl->points, spec, &m_impl->geometry, stats);
   } else {
     out = estimate_normals(dense(), m_impl->points, spec, &m_impl->geometry, stats);
   }
@@ -321,7 +321,12 @@ std::vector<PointVisibility> LoadedScene::visibility(const std::vector<Vec3>& no
 }
 
 std::vector<CheckResult> LoadedScene::check(ObjectId object, const CheckOptions& options) const {
-  return check_object(dense(), object, options);
+  Stopwatch sw;
+  auto out = m_impl->storage == Storage::Packed && !m_impl->dense
+                 ? check_object(m_impl->packed, m_impl->labels, object, options)
+                 : check_object(*m_impl->dense, object, options);
+  m_impl->record("check", sw.seconds());
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -405,12 +410,16 @@ LoadedScene load_scene(std::vector<SceneInput> inputs, const LoadOptions& option
   so.components = options.components;
   so.method = options.method;
   if (storage == Storage::Packed) {
-    PackedScene packed = voxelize_scene_packed(inputs, s.spec, so, &s.report);
+    auto v = voxelize_scene<PackedScene>(inputs, s.spec, so);
+    s.report = std::move(v.report);
+    PackedScene packed = std::move(v.scene);
     s.record("voxelize", sv.seconds());
     s.geometry = SceneGeometry::from(inputs, s.report);
     finish_packed(s, std::move(packed));
   } else {
-    Scene scene = voxelize_scene(inputs, s.spec, so, &s.report);
+    auto v = voxelize_scene<Scene>(inputs, s.spec, so);
+    s.report = std::move(v.report);
+    Scene scene = std::move(v.scene);
     s.record("voxelize", sv.seconds());
     s.geometry = SceneGeometry::from(inputs, s.report);
     finish_dense(s, std::move(scene));

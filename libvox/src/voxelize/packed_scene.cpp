@@ -188,8 +188,8 @@ std::vector<PackedObject> components6_packed(const BitGrid& mask) {
   return out;
 }
 
-PackedScene voxelize_scene_packed(const std::vector<SceneInput>& inputs, const GridSpec& spec,
-                                  const SceneOptions& options, VoxelizeReport* report) {
+static PackedScene voxelize_packed(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                                   const SceneOptions& options, VoxelizeReport* report) {
   if (inputs.empty()) throw InvalidInput("voxelize_scene: the scene has no inputs");
   PackedScene scene;
   scene.spec = spec;
@@ -281,6 +281,15 @@ PackedScene voxelize_scene_packed(const std::vector<SceneInput>& inputs, const G
   }
   if (report) *report = std::move(rep);
   return scene;
+}
+
+template <>
+Voxelized<PackedScene> voxelize_scene<PackedScene>(const std::vector<SceneInput>& inputs,
+                                                   const GridSpec& spec,
+                                                   const SceneOptions& options) {
+  Voxelized<PackedScene> out;
+  out.scene = voxelize_packed(inputs, spec, options, &out.report);
+  return out;
 }
 
 Scene to_scene(const PackedScene& packed) {

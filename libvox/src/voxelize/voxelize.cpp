@@ -135,8 +135,8 @@ std::string VoxelizeReport::summary() const {
   return os.str();
 }
 
-Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec,
-                     const SceneOptions& options, VoxelizeReport* report) {
+static Scene voxelize_dense(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                            const SceneOptions& options, VoxelizeReport* report) {
   if (inputs.empty()) throw InvalidInput("voxelize_scene: the scene has no inputs");
   Scene scene;
   scene.ids = IdGrid(spec, 0);
@@ -203,6 +203,14 @@ Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec
   }
   if (report) *report = std::move(rep);
   return scene;
+}
+
+template <>
+Voxelized<Scene> voxelize_scene<Scene>(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                                       const SceneOptions& options) {
+  Voxelized<Scene> out;
+  out.scene = voxelize_dense(inputs, spec, options, &out.report);
+  return out;
 }
 
 SceneGeometry SceneGeometry::from(const std::vector<SceneInput>& inputs,

@@ -4,7 +4,7 @@
 /// voxel (Label). Same geometry and linear order as Grid3 (x-fastest, GridSpec::linear); the
 /// words are 64-bit: 64 (occupancy) or 32 (labels) consecutive linear indices share a word.
 /// Memory: 1024^3 = 128 MiB (BitGrid) / 256 MiB (LabelGrid2); 2048^3 = 1 / 2 GiB.
-/// BoxBits / PackedScene: objects as bit boxes over their bounding boxes (voxelize_scene_packed).
+/// BoxBits / PackedScene: objects as bit boxes over their bounding boxes (voxelize_scene<PackedScene>).
 
 #include <algorithm>
 #include <array>

@@ -119,8 +119,8 @@ class LoadedScene {
   /// packed, from dense() otherwise; rebuilt with mixed rays when first asked for them).
   std::vector<PointVisibility> visibility(const std::vector<Vec3>& normals, const Camera& camera,
                                           const VisibilityOptions& options) const;
-  /// check_object on one object (packed: check_object of the packed form when the object's
-  /// box fits, else dense()).
+  /// check_object on one object: on the packed form when the scene is packed and its dense form
+  /// has not been built, else on dense() (the same results; tested).
   std::vector<CheckResult> check(ObjectId object, const CheckOptions& options = {}) const;
 
   struct Impl;

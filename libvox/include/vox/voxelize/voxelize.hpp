@@ -142,21 +142,31 @@ struct SceneGeometry {
 /// \throws InvalidInput when two inputs overlap (naming both and the first shared voxel
 /// "(i,j,k)" in linear order), when an input yields no voxel, or (Fail policy) when an input is
 /// not 6-connected; more than 65535 objects is an error.
-Scene voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec,
-                     const SceneOptions& options = {}, VoxelizeReport* report = nullptr);
+template <class Storage>
+struct Voxelized {
+  Storage scene;
+  VoxelizeReport report;
+};
+template <class Storage = Scene>
+Voxelized<Storage> voxelize_scene(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                                  const SceneOptions& options = {});
+template <>
+Voxelized<Scene> voxelize_scene<Scene>(const std::vector<SceneInput>& inputs, const GridSpec& spec,
+                                       const SceneOptions& options);
 
 /// World bounds of the inputs (union).
 Eigen::AlignedBox3d bounds(const std::vector<SceneInput>& inputs);
 
-/// voxelize_scene for large grids: the same objects (ids, names, voxels, report, errors) as
+/// voxelize_scene<PackedScene>, for large grids: the same objects (ids, names, voxels, report, errors) as
 /// voxelize_scene, each stored as a row-aligned bit box over its bounding box (PackedScene)
 /// instead of a dense 16-bit id grid. 6-components are found on the row runs of each input's
 /// bit mask (union-find over runs; no per-voxel label grid). Peak memory: two bit grids of the
 /// whole scene (the input being voxelized and the union of the earlier inputs, for the overlap
 /// check) plus the objects' boxes (1 bit per box voxel) and 16 bytes per run.
-PackedScene voxelize_scene_packed(const std::vector<SceneInput>& inputs, const GridSpec& spec,
-                                  const SceneOptions& options = {},
-                                  VoxelizeReport* report = nullptr);
+template <>
+Voxelized<PackedScene> voxelize_scene<PackedScene>(const std::vector<SceneInput>& inputs,
+                                                   const GridSpec& spec,
+                                                   const SceneOptions& options);
 
 /// The 6-components of a bit mask as boxes, in the order of components6 (by first voxel in
 /// linear order), each with its voxel count in `voxels` (ids and names left empty).
