@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Surface points and `tw` normals of packed scenes (bit boxes + 2-bit labels), for grids too
-// large for dense id grids. Bit-for-bit the dense results: the window terms below are built by
-// the same formulas as normals.cpp's tw kernel (weight, 2^-40 rounding, order-free int64 sum),
-// and the fallback follows the same documented order; tests compare both on random scenes.
+// Normals of packed scenes (bit boxes), for grids too large for dense id grids: `tw` / `zh`
+// read from the objects' bit boxes and `true` (TrueNormals needs only the grid and the ids).
+// Bit-for-bit the dense results: the window terms below are built by the same formulas as
+// normals.cpp's tw kernel (weight, 2^-40 rounding, order-free int64 sum), and the fallback
+// follows the same documented order; tests compare both on random scenes.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -52,16 +53,13 @@ std::string coord_str(Coord c) {
 
 }  // namespace
 
-std::vector<Vec3> estimate_normals_packed(const PackedScene& scene, const SurfacePoints& points,
-                                          const NormalSpec& spec, NormalStats* stats) {
-  if (spec.kind != NormalSpec::Kind::ThurmerWuthrich)
-    throw InvalidInput("estimate_normals_packed: only tw / zh normals on packed scenes, got '" +
-                       spec.name() + "'");
-  if (spec.radius < 1 || spec.radius > kMaxRadius)
-    throw InvalidInput("estimate_normals_packed '" + spec.name() + "': radius outside 1.." +
-                       std::to_string(kMaxRadius));
+std::vector<Vec3> estimate_normals(const PackedScene& scene, const SurfacePoints& points,
+                                   const NormalSpec& spec, const SceneGeometry* geometry,
+                                   NormalStats* stats) {
+  if (spec.kind == NormalSpec::Kind::Pca || spec.kind == NormalSpec::Kind::CentralDifference)
+    throw InvalidInput("normals '" + spec.name() + "' need the dense scene");
   if (points.objects.size() != points.points.size())
-    throw InvalidInput("estimate_normals_packed: " + std::to_string(points.points.size()) +
+    throw InvalidInput("estimate_normals: " + std::to_string(points.points.size()) +
                        " points but " + std::to_string(points.objects.size()) + " object ids");
   // Object id -> index into scene.objects.
   std::vector<int> index(65536, -1);
@@ -69,10 +67,25 @@ std::vector<Vec3> estimate_normals_packed(const PackedScene& scene, const Surfac
     index[scene.objects[n].info.id] = static_cast<int>(n);
   for (std::size_t n = 0; n < points.size(); ++n) {
     const ObjectId id = points.objects[n];
+    if (!scene.spec.contains(points.points[n]))
+      throw InvalidInput("estimate_normals: point " + coord_str(points.points[n]) +
+                         " is outside the grid");
     if (id == 0 || index[id] < 0)
-      throw InvalidInput("estimate_normals_packed: point " + coord_str(points.points[n]) +
+      throw InvalidInput("estimate_normals: point " + coord_str(points.points[n]) +
                          " has object id " + std::to_string(id) + ", not in the scene");
   }
+  if (stats) *stats = NormalStats{points.size(), 0};
+  if (spec.kind == NormalSpec::Kind::True) {
+    if (!geometry) {
+      if (points.size() == 0) return {};
+      throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
+                         std::to_string(points.objects.front()));
+    }
+    return TrueNormals(*geometry).normals(scene.spec, points);
+  }
+  if (spec.radius < 1 || spec.radius > kMaxRadius)
+    throw InvalidInput("estimate_normals '" + spec.name() + "': radius outside 1.." +
+                       std::to_string(kMaxRadius));
   const std::vector<Term> terms = tw_terms(spec);
   const int r = spec.radius;
   std::vector<Vec3> out(points.size());

@@ -297,6 +297,10 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
 
 std::vector<Vec3> TrueNormals::normals(const ClassifiedScene& scene,
                                        const SurfacePoints& points) const {
+  return normals(scene.spec(), points);
+}
+
+std::vector<Vec3> TrueNormals::normals(const GridSpec& spec, const SurfacePoints& points) const {
   if (points.objects.size() != points.points.size())
     throw InvalidInput("normals 'true': " + std::to_string(points.points.size()) + " points but " +
                        std::to_string(points.objects.size()) + " object ids");
@@ -309,7 +313,6 @@ std::vector<Vec3> TrueNormals::normals(const ClassifiedScene& scene,
       throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
                          std::to_string(id));
   }
-  const GridSpec& spec = scene.spec();
   std::vector<Vec3> out(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {

@@ -110,8 +110,12 @@ class TrueNormals {
   /// Normal of solid `solid` (an index into geometry.solids) at world point p_ws.
   Query query(int solid, const Vec3& p_ws) const;
   Vec3 normal(int solid, const Vec3& p_ws) const { return query(solid, p_ws).normal; }
-  /// One normal per point at the world position of its voxel centre (parallel, deterministic).
+  /// One normal per point at the world position of its voxel centre, spec.world(point)
+  /// (parallel, deterministic). Needs no voxel of the scene: only the grid and the points'
+  /// object ids, so dense and packed scenes get the same vectors.
   /// \throws InvalidInput "normals 'true' need the source mesh or primitive of object N".
+  std::vector<Vec3> normals(const GridSpec& spec, const SurfacePoints& points) const;
+  /// normals(scene.spec(), points).
   std::vector<Vec3> normals(const ClassifiedScene& scene, const SurfacePoints& points) const;
 
  private:
@@ -122,13 +126,16 @@ class TrueNormals {
 // ---------------------------------------------------------------------------------------------
 // Packed scenes (large grids; libvox/src/normals/packed_normals.cpp)
 
-/// estimate_normals for a packed scene, `tw`/`zh` only: bit-for-bit the vectors
-/// estimate_normals returns on the dense form of the scene (the same fixed-point window sum
-/// over points empty for p's object, the same fallback), read from the object's bit box.
-/// Parallel (TBB), deterministic. \throws InvalidInput for another estimator, a radius outside
-/// 1..16, or points whose object is not in the scene.
-std::vector<Vec3> estimate_normals_packed(const PackedScene& scene, const SurfacePoints& points,
-                                          const NormalSpec& spec, NormalStats* stats = nullptr);
+/// estimate_normals for a packed scene: bit-for-bit the vectors (and stats) estimate_normals
+/// returns on the dense form of the scene. `tw` / `zh`: the same fixed-point window sum over
+/// points empty for p's object and the same fallback, read from the object's bit box. `true`:
+/// TrueNormals(*geometry).normals(scene.spec, points). Parallel (TBB), deterministic.
+/// \throws InvalidInput for `pca` and `cd` ("normals 'pca:r=3' need the dense scene"), a
+/// radius outside 1..16, `true` without geometry, points outside the grid or whose object is not
+/// in the scene.
+std::vector<Vec3> estimate_normals(const PackedScene& scene, const SurfacePoints& points,
+                                   const NormalSpec& spec, const SceneGeometry* geometry = nullptr,
+                                   NormalStats* stats = nullptr);
 
 /// Angular error statistics in degrees.
 struct AngularError {
