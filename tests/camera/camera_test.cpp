@@ -98,59 +98,79 @@ TEST(Camera, FrontFacing) {
   EXPECT_FALSE(p.is_front_facing(Vec3(5, 0, 0), Vec3(1, 0, 0)));
 }
 
-TEST(Camera, OptionSyntaxRoundTrips) {
+TEST(Camera, TextFormRoundTrips) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> x(-3, 3);
   for (int n = 0; n < 500; ++n) {
     const Vec3 d(x(rng), x(rng), x(rng)), up(x(rng), x(rng), x(rng));
     const Camera o = n % 2 ? Camera::orthographic(d) : Camera::orthographic(d, up);
-    const std::string s = o.option_syntax();
-    ASSERT_EQ(s.rfind("--ortho ", 0), 0u) << s;
-    EXPECT_EQ(Camera::parse_ortho(s.substr(8)), o) << s;
+    const std::string s = to_string(o);
+    ASSERT_EQ(s.rfind("ortho:", 0), 0u) << s;
+    EXPECT_EQ(parse_camera(s), o) << s;
     const double fov = 1 + 178 * (x(rng) + 3) / 6;
     const Camera p = Camera::perspective(d * 10, up, n % 2 ? Vec3::Zero() : Vec3(0, 1, 0), fov);
-    const std::string t = p.option_syntax();
-    ASSERT_EQ(t.rfind("--persp ", 0), 0u) << t;
-    EXPECT_EQ(Camera::parse_persp(t.substr(8), Vec3::Zero()), p) << t;
+    const std::string t = to_string(p);
+    ASSERT_EQ(t.rfind("persp:", 0), 0u) << t;
+    EXPECT_EQ(parse_camera(t, Vec3(7, 7, 7)), p) << t;  // all 10 numbers: no default used
   }
-  EXPECT_EQ(Camera::orthographic(Vec3(0, 0, -1)).option_syntax(), "--ortho 0,0,-1");
-  EXPECT_EQ(Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5), Vec3(0, 1, 0), 40)
-                .option_syntax(),
-            "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40");
-  EXPECT_EQ(Camera::orthographic(Vec3(0.1, 0.2, -0.3)).option_syntax(), "--ortho 0.1,0.2,-0.3");
+  EXPECT_EQ(to_string(Camera::orthographic(Vec3(0, 0, -1))), "ortho:0,0,-1");
+  EXPECT_EQ(to_string(Camera::orthographic(Vec3(0, 0, -1), Vec3(0, 1, 0))), "ortho:0,0,-1,0,1,0");
+  EXPECT_EQ(
+      to_string(Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5), Vec3(0, 1, 0), 40)),
+      "persp:0.5,0.5,3,0.5,0.5,0.5,0,1,0,40");
+  EXPECT_EQ(to_string(Camera::orthographic(Vec3(0.1, 0.2, -0.3))), "ortho:0.1,0.2,-0.3");
 }
 
 TEST(Camera, ParsePerspDefaults) {
-  const Camera c = Camera::parse_persp("1, 2, 30", Vec3(1, 2, 3));
+  const Camera c = parse_camera("persp:1, 2, 30", Vec3(1, 2, 3));
   EXPECT_EQ(c.look_at(), Vec3(1, 2, 3));
   EXPECT_EQ(c.fov_deg(), 40.0);
   EXPECT_EQ(c.centre(), Vec3(1, 2, 30));
-  const Camera d = Camera::parse_persp("1,2,30,0,0,0,0,0,1,+75.5", Vec3(1, 2, 3));
+  const Camera d = parse_camera("persp:1,2,30,0,0,0,0,0,1,+75.5", Vec3(1, 2, 3));
   EXPECT_EQ(d.fov_deg(), 75.5);
   EXPECT_EQ(d.look_at(), Vec3::Zero());
+  EXPECT_EQ(parse_camera("persp:1,2,30,0,0,0,1,0,0"),
+            Camera::perspective(Vec3(1, 2, 30), Vec3::Zero(), Vec3(1, 0, 0), 40.0));
 }
 
-TEST(Camera, ErrorsNameTheOptionAndTheValue) {
-  EXPECT_EQ(message_of([] { Camera::parse_ortho("1,2"); }),
-            "--ortho: expected 3 or 6 comma-separated numbers, got '1,2'");
-  EXPECT_EQ(message_of([] { Camera::parse_ortho("0,0,0"); }),
-            "--ortho: zero viewing direction, got '0,0,0'");
-  EXPECT_EQ(message_of([] { Camera::parse_ortho("1,nan,0"); }),
-            "--ortho: non-finite number 'nan', got '1,nan,0'");
-  EXPECT_EQ(message_of([] { Camera::parse_ortho("1,x,0"); }),
-            "--ortho: expected 3 or 6 comma-separated numbers; 'x' is not a number, got '1,x,0'");
-  EXPECT_EQ(message_of([] { Camera::parse_ortho("0,0,1,0,0,2"); }),
-            "--ortho: up vector parallel to the viewing direction, got '0,0,1,0,0,2'");
-  EXPECT_EQ(message_of([] { Camera::parse_persp("1,2,3,4,5,6,0,0,1,180", Vec3::Zero()); }),
-            "--persp: field of view must be in (0, 180) degrees, not 180, got "
-            "'1,2,3,4,5,6,0,0,1,180'");
-  EXPECT_EQ(message_of([] { Camera::parse_persp("1,2,3,4,5", Vec3::Zero()); }),
-            "--persp: expected 3, 6, 9 or 10 comma-separated numbers, got '1,2,3,4,5'");
-  EXPECT_EQ(message_of([] { Camera::parse_persp("1,2,3", Vec3(1, 2, 3)); }),
-            "--persp: look-at equals the centre, got '1,2,3'");
-  EXPECT_EQ(message_of([] { Camera::parse_persp("1,2,3,", Vec3::Zero()); }),
-            "--persp: expected 3, 6, 9 or 10 comma-separated numbers; '' is not a number, got "
-            "'1,2,3,'");
+TEST(Camera, ParseErrorsNameTheText) {
+  EXPECT_EQ(message_of([] { parse_camera("ortho:1,2"); }),
+            "camera 'ortho:1,2': expected 3 or 6 comma-separated numbers");
+  EXPECT_EQ(message_of([] { parse_camera("ortho:0,0,0"); }),
+            "camera 'ortho:0,0,0': zero viewing direction");
+  EXPECT_EQ(message_of([] { parse_camera("ortho:1,nan,0"); }),
+            "camera 'ortho:1,nan,0': non-finite number 'nan'");
+  EXPECT_EQ(message_of([] { parse_camera("ortho:1,x,0"); }),
+            "camera 'ortho:1,x,0': expected 3 or 6 comma-separated numbers; 'x' is not a number");
+  EXPECT_EQ(message_of([] { parse_camera("ortho:0,0,1,0,0,2"); }),
+            "camera 'ortho:0,0,1,0,0,2': up vector parallel to the viewing direction");
+  EXPECT_EQ(message_of([] { parse_camera("persp:1,2,3,4,5,6,0,0,1,180"); }),
+            "camera 'persp:1,2,3,4,5,6,0,0,1,180': field of view must be in (0, 180) degrees, "
+            "not 180");
+  EXPECT_EQ(message_of([] { parse_camera("persp:1,2,3,4,5"); }),
+            "camera 'persp:1,2,3,4,5': expected 3, 6, 9 or 10 comma-separated numbers");
+  EXPECT_EQ(message_of([] { parse_camera("persp:1,2,3", Vec3(1, 2, 3)); }),
+            "camera 'persp:1,2,3': look-at equals the centre");
+  EXPECT_EQ(message_of([] { parse_camera("persp:1,2,3,"); }),
+            "camera 'persp:1,2,3,': expected 3, 6, 9 or 10 comma-separated numbers; '' is not a "
+            "number");
+  for (const char* bad : {"", "0,0,-1", "ortho 0,0,-1", "Ortho:0,0,-1", "--ortho 0,0,-1"}) {
+    EXPECT_EQ(message_of([&] { parse_camera(bad); }),
+              std::string("camera '") + bad +
+                  "': expected ortho:DX,DY,DZ[,UX,UY,UZ] or "
+                  "persp:EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]");
+  }
+}
+
+TEST(Camera, DeprecatedOptionMembersKeepTheCommandLineText) {
+  // The text committed result files record; removed with the members once callers switch.
+  const Camera o = Camera::orthographic(Vec3(0.1, 0.2, -0.3), Vec3(0, 1, 0));
+  EXPECT_EQ(o.option_syntax(), "--ortho 0.1,0.2,-0.3,0,1,0");
+  EXPECT_EQ(Camera::parse_ortho("0.1,0.2,-0.3,0,1,0"), o);
+  const Camera p = Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5), Vec3(0, 1, 0), 40);
+  EXPECT_EQ(p.option_syntax(), "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40");
+  EXPECT_EQ(Camera::parse_persp("0.5,0.5,3", Vec3(0.5, 0.5, 0.5)),
+            Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5)));
 }
 
 TEST(Camera, FactoriesRejectBadInput) {

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "camera_option.hpp"
 #include "conjecture/shapes.hpp"
 #include "conjecture/sweep.hpp"
 
@@ -63,7 +64,8 @@ families:
       if (sh.scene.ids[v]) vox += std::to_string(v) + ",";
     f.add(vox);
     f.add(std::to_string(sh.dropped_voxels));
-    for (const Camera& c : shape_views(cfg, s)) f.add(c.option_syntax());
+    for (const Camera& c : shape_views(cfg, s))
+      f.add(camera_option(c));  // the recorded text (hash below)
   }
   char b[24];
   std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(f.h));
@@ -252,10 +254,10 @@ TEST(ConjectureFamilies, OccluderScenesTwoSeparateObjectsSeenThroughTheOccluder)
               for (const Camera& cam : views) {
                 const Vec3 to =
                     cam.is_perspective() ? cam.centre() : L.far_centre - 3.0 * cam.forward();
-                EXPECT_TRUE(crosses(L, L.far_centre, to)) << cam.option_syntax();
+                EXPECT_TRUE(crosses(L, L.far_centre, to)) << to_string(cam);
                 // With t ≥ |n|_1 the occluder's raster is one 6-component covering the cone.
                 if (t >= 2 && !(ok == OccluderKind::Shell && d6)) {
-                  EXPECT_TRUE(crosses_voxels(sh.scene, 1, L.far_centre, to)) << cam.option_syntax();
+                  EXPECT_TRUE(crosses_voxels(sh.scene, 1, L.far_centre, to)) << to_string(cam);
                 }
                 if (cam.is_perspective()) {
                   EXPECT_GT(cam.centre().norm(), 1.0 - 1e-9);
@@ -281,8 +283,8 @@ TEST(ConjectureFamilies, OccluderViewsAndIdsAreTheSameAtEveryResolution) {
   s.resolution = 32;
   const auto v32 = shape_views(cfg, s);
   for (int i = 0; i < cfg.ortho_views; ++i)
-    EXPECT_EQ(v16[static_cast<std::size_t>(i)].option_syntax(),
-              v32[static_cast<std::size_t>(i)].option_syntax());
+    EXPECT_EQ(to_string(v16[static_cast<std::size_t>(i)]),
+              to_string(v32[static_cast<std::size_t>(i)]));
   EXPECT_EQ(generate_shape(s).scene.ids, generate_shape(s).scene.ids);
   s.dilate6 = true;
   s.normal.reset();

@@ -24,16 +24,11 @@ std::string vec_text(const Vec3& v) {
   return number_text(v.x()) + "," + number_text(v.y()) + "," + number_text(v.z());
 }
 
-/// Where an error comes from: the factory ("orthographic camera") or an option ("--ortho")
-/// with the value it was given.
+/// Where an error comes from: the factory ("orthographic camera") or the text being parsed
+/// ("camera 'ortho:1,2'").
 struct Context {
-  const char* who;
-  const std::string* value = nullptr;
-  [[noreturn]] void fail(const std::string& what) const {
-    std::string msg = std::string(who) + ": " + what;
-    if (value) msg += ", got '" + *value + "'";
-    throw InvalidInput(msg);
-  }
+  std::string who;
+  [[noreturn]] void fail(const std::string& what) const { throw InvalidInput(who + ": " + what); }
 };
 
 /// Image basis from the viewing direction (unit) and an up hint (zero: automatic).
@@ -52,7 +47,7 @@ void make_basis(const Vec3& forward, const Vec3& up_hint, const Context& ctx, Ve
   up = right.cross(forward);
 }
 
-/// "perspective camera: what" -> "what" (the option name replaces the factory's).
+/// "perspective camera: what" -> "what" (the parsed text replaces the factory's name).
 std::string strip_who(const std::string& msg) {
   const std::size_t k = msg.find(": ");
   return k == std::string::npos ? msg : msg.substr(k + 2);
@@ -137,36 +132,37 @@ Vec3 Camera::project(const Vec3& p_ws) const {
   return Vec3(s * m_right.dot(d), s * m_up.dot(d), depth);
 }
 
-std::string Camera::option_syntax() const {
+std::string to_string(const Camera& c) {
   // Built with append: GCC 12 warns (-Wrestrict, a false positive) on chained operator+.
   std::string s;
-  if (m_kind == Kind::Orthographic) {
-    s.append("--ortho ").append(vec_text(m_direction_arg));
-    if (!m_up_arg.isZero(0.0)) s.append(",").append(vec_text(m_up_arg));
+  if (c.m_kind == Camera::Kind::Orthographic) {
+    s.append("ortho:").append(vec_text(c.m_direction_arg));
+    if (!c.m_up_arg.isZero(0.0)) s.append(",").append(vec_text(c.m_up_arg));
     return s;
   }
-  s.append("--persp ").append(vec_text(m_centre)).append(",").append(vec_text(m_look_at));
-  s.append(",").append(vec_text(m_up_arg)).append(",").append(number_text(m_fov_deg));
+  s.append("persp:").append(vec_text(c.m_centre)).append(",").append(vec_text(c.m_look_at));
+  s.append(",").append(vec_text(c.m_up_arg)).append(",").append(number_text(c.m_fov_deg));
   return s;
 }
 
-Camera Camera::parse_ortho(const std::string& value) {
-  const Context ctx{"--ortho", &value};
-  const std::vector<double> x = parse_numbers(value, ctx, "3 or 6");
+namespace {
+
+Camera parse_ortho_values(const std::string& values, const Context& ctx) {
+  const std::vector<double> x = parse_numbers(values, ctx, "3 or 6");
   if (x.size() != 3 && x.size() != 6) ctx.fail("expected 3 or 6 comma-separated numbers");
   const Vec3 d(x[0], x[1], x[2]);
   if (d.isZero(0.0)) ctx.fail("zero viewing direction");
   const Vec3 up = x.size() == 6 ? Vec3(x[3], x[4], x[5]) : Vec3::Zero();
   try {
-    return orthographic(d, up);
+    return Camera::orthographic(d, up);
   } catch (const InvalidInput& e) {
     ctx.fail(strip_who(e.what()));
   }
 }
 
-Camera Camera::parse_persp(const std::string& value, const Vec3& default_look_at) {
-  const Context ctx{"--persp", &value};
-  const std::vector<double> x = parse_numbers(value, ctx, "3, 6, 9 or 10");
+Camera parse_persp_values(const std::string& values, const Vec3& default_look_at,
+                          const Context& ctx) {
+  const std::vector<double> x = parse_numbers(values, ctx, "3, 6, 9 or 10");
   if (x.size() != 3 && x.size() != 6 && x.size() != 9 && x.size() != 10)
     ctx.fail("expected 3, 6, 9 or 10 comma-separated numbers");
   const Vec3 centre(x[0], x[1], x[2]);
@@ -177,10 +173,34 @@ Camera Camera::parse_persp(const std::string& value, const Vec3& default_look_at
     ctx.fail("field of view must be in (0, 180) degrees, not " + number_text(fov));
   if (look == centre) ctx.fail("look-at equals the centre");
   try {
-    return perspective(centre, look, up, fov);
+    return Camera::perspective(centre, look, up, fov);
   } catch (const InvalidInput& e) {
     ctx.fail(strip_who(e.what()));
   }
+}
+
+}  // namespace
+
+Camera parse_camera(const std::string& text, const Vec3& default_look_at) {
+  const Context ctx{"camera '" + text + "'"};
+  if (text.rfind("ortho:", 0) == 0) return parse_ortho_values(text.substr(6), ctx);
+  if (text.rfind("persp:", 0) == 0) return parse_persp_values(text.substr(6), default_look_at, ctx);
+  ctx.fail("expected ortho:DX,DY,DZ[,UX,UY,UZ] or persp:EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]");
+}
+
+// Deprecated members (see camera.hpp): the command-line forms "--ortho V" / "--persp V".
+std::string Camera::option_syntax() const {
+  std::string s = to_string(*this);
+  s[s.find(':')] = ' ';
+  return "--" + s;
+}
+
+Camera Camera::parse_ortho(const std::string& value) {
+  return parse_camera("ortho:" + value);
+}
+
+Camera Camera::parse_persp(const std::string& value, const Vec3& default_look_at) {
+  return parse_camera("persp:" + value, default_look_at);
 }
 
 }  // namespace vox

@@ -52,15 +52,10 @@ class Camera {
   bool is_front_facing(const Vec3& p_ws, const Vec3& normal) const {
     return normal.dot(to_viewer(p_ws)) > 0.0;
   }
-  /// The `vox visible` option that recreates this camera, e.g. "--ortho 0,0,-1" or
-  /// "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40" (shortest round-trip decimal digits of the
-  /// values given at construction: parsing it yields an equal Camera). Orthographic with a
-  /// non-zero up_hint: "--ortho DX,DY,DZ,UX,UY,UZ".
+  /// Deprecated (the command-line syntax moved out of the library): use
+  /// camera_option(camera) / parse_camera_option (experiments/harness/camera_option.hpp),
+  /// or to_string(camera) / parse_camera. Removed once the front ends have switched.
   std::string option_syntax() const;
-  /// Parse the value of --ortho "DX,DY,DZ[,UX,UY,UZ]" or
-  /// --persp "EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]" (look-at defaults to `default_look_at`,
-  /// up to automatic, FOV to 40). \throws InvalidInput naming the option and the value, e.g.
-  /// "--ortho: expected 3 or 6 comma-separated numbers, got '1,2'".
   static Camera parse_ortho(const std::string& value);
   static Camera parse_persp(const std::string& value, const Vec3& default_look_at);
 
@@ -73,7 +68,20 @@ class Camera {
   Vec3 m_centre = Vec3::Zero(), m_look_at = Vec3::Zero();
   double m_fov_deg = 40.0;
   double m_focal = 1.0;
-  Vec3 m_direction_arg = Vec3(0, 0, -1), m_up_arg = Vec3::Zero();  // as given (option_syntax)
+  Vec3 m_direction_arg = Vec3(0, 0, -1), m_up_arg = Vec3::Zero();  // as given (to_string)
+  friend std::string to_string(const Camera& camera);
 };
+
+/// Text form of a camera: "ortho:DX,DY,DZ" (",UX,UY,UZ" appended for a non-zero up hint) or
+/// "persp:EX,EY,EZ,LX,LY,LZ,UX,UY,UZ,FOV" (centre, look-at, up hint, field of view), the values
+/// given at construction in shortest round-trip decimal digits: parse_camera(to_string(c)) == c.
+/// E.g. "ortho:0,0,-1", "persp:0.5,0.5,3,0.5,0.5,0.5,0,1,0,40".
+std::string to_string(const Camera& camera);
+
+/// Parse to_string's form. "persp:" also takes 3, 6 or 9 numbers: the look-at defaults to
+/// `default_look_at`, the up hint to automatic, the field of view to 40. Spaces around the
+/// numbers are allowed. \throws InvalidInput "camera 'TEXT': what", e.g. "camera 'ortho:1,2':
+/// expected 3 or 6 comma-separated numbers".
+Camera parse_camera(const std::string& text, const Vec3& default_look_at = Vec3::Zero());
 
 }  // namespace vox
