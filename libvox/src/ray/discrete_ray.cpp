@@ -6,12 +6,31 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <new>
 #include <sstream>
+#include <type_traits>
+
+#include "ray/ray_walk.hpp"
 
 namespace vox {
 namespace {
 
 using Wide = detail::RayWide;
+using NarrowWalk = detail::RayWalk<std::int64_t>;
+using WideWalk = detail::RayWalk<Wide>;
+
+// DiscreteRay keeps either walk in place (sizes checked in its constructor).
+static_assert(std::is_trivially_copyable_v<NarrowWalk> && std::is_trivially_copyable_v<WideWalk>,
+              "DiscreteRay copies its walk as bytes");
+
+template <class Walk>
+Walk* walk_at(unsigned char* state) {
+  return std::launder(reinterpret_cast<Walk*>(state));
+}
+template <class Walk>
+const Walk* walk_at(const unsigned char* state) {
+  return std::launder(reinterpret_cast<const Walk*>(state));
+}
 
 // Bits allowed for |U| = |u|·2^S: the error terms stay below 4·2^116 and the end counts use
 // 2|U| + 2^S, all far from the 127-bit limit.
@@ -187,6 +206,10 @@ RayTarget RayTarget::toward_point(const Vec3& c_is) {
 
 DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int, 3>& dims,
                          const RayOptions& options, const Grid3<std::uint8_t>* near) {
+  static_assert(sizeof(NarrowWalk) <= kStateBytes && sizeof(WideWalk) <= kStateBytes,
+                "DiscreteRay::kStateBytes is too small for the walk");
+  static_assert(alignof(NarrowWalk) <= alignof(DiscreteRay) &&
+                alignof(WideWalk) <= alignof(DiscreteRay));
   double x[3];
   int q[3] = {0, 0, 0};
   if (target.is_point) {
@@ -205,7 +228,7 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
 
   const GridSpec box{dims};
   if (!box.contains(p)) {  // an empty ray
-    m_u.n.init(p, dims, options, near, nullptr);
+    (new (m_state) NarrowWalk())->init(p, dims, options, near, nullptr);
     return;
   }
   Converted c;
@@ -213,18 +236,16 @@ DiscreteRay::DiscreteRay(Coord p, const RayTarget& target, const std::array<int,
                         target.prepared_point == target.point_is && convert_prepared(target, q, c);
   if (!prepared) c = convert(x, q, target.is_point);
   if (c.zero) {  // point target at p: an empty ray
-    m_u.n.init(p, dims, options, near, nullptr);
+    (new (m_state) NarrowWalk())->init(p, dims, options, near, nullptr);
     return;
   }
   // 64-bit state when every |U_b| < 2^59 (see detail::RayWalk), 128-bit otherwise.
   const Wide narrow = Wide(1) << 59;
   m_narrow = wabs(c.U[0]) < narrow && wabs(c.U[1]) < narrow && wabs(c.U[2]) < narrow;
-  if (m_narrow) {
-    m_u.n.init(p, dims, options, near, &c);
-  } else {
-    new (&m_u.w) detail::RayWalk<Wide>();
-    m_u.w.init(p, dims, options, near, &c);
-  }
+  if (m_narrow)
+    (new (m_state) NarrowWalk())->init(p, dims, options, near, &c);
+  else
+    (new (m_state) WideWalk())->init(p, dims, options, near, &c);
 }
 
 template <class Int>
@@ -751,6 +772,34 @@ std::int32_t detail::RayWalk<Int>::count_rest() {
 
 template class detail::RayWalk<std::int64_t>;
 template class detail::RayWalk<detail::RayWide>;
+
+bool DiscreteRay::next(Coord& out) {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->next(out) : walk_at<WideWalk>(m_state)->next(out);
+}
+bool DiscreteRay::is_exact() const {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->is_exact()
+                  : walk_at<WideWalk>(m_state)->is_exact();
+}
+std::int32_t DiscreteRay::skip_within(const int lo[3], const int hi[3]) {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->skip_within(lo, hi)
+                  : walk_at<WideWalk>(m_state)->skip_within(lo, hi);
+}
+std::int32_t DiscreteRay::jump_within(const int lo[3], const int hi[3]) {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->jump_within(lo, hi)
+                  : walk_at<WideWalk>(m_state)->jump_within(lo, hi);
+}
+std::int32_t DiscreteRay::count_rest() {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->count_rest()
+                  : walk_at<WideWalk>(m_state)->count_rest();
+}
+bool DiscreteRay::at_walk_voxel() const {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->at_walk_voxel()
+                  : walk_at<WideWalk>(m_state)->at_walk_voxel();
+}
+int DiscreteRay::sign(int axis) const {
+  return m_narrow ? walk_at<NarrowWalk>(m_state)->sign(axis)
+                  : walk_at<WideWalk>(m_state)->sign(axis);
+}
 
 RayOptions parse_ray_options(const std::string& text) {
   if (text == "26") return {RayModel::TwentySix, TiePolicy::FixedAxisOrder};

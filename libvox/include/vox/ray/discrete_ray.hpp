@@ -55,6 +55,8 @@
 ///    near == nullptr: Mixed behaves as 6. With RayOptions::near_is_dilated, `near` is
 ///    dilate26(objects) and the block test is one read.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <iterator>
 #include <optional>
@@ -94,87 +96,6 @@ struct RayTarget {
   static RayTarget along(const Vec3& dir) { return {false, Vec3::Zero(), dir}; }
 };
 
-namespace detail {
-__extension__ typedef __int128 RayWide;
-
-/// u converted exactly to integers: U = u·2^S (see the file comment).
-struct RayConversion {
-  RayWide U[3] = {0, 0, 0};
-  int S = 0;  // u = U / 2^S (point targets: S >= 0)
-  bool exact = true;
-  bool is_point = false;
-  bool zero = true;
-};
-
-/// DiscreteRay's state and walk, with its error terms (|U_b|, the 6-walk's crossing terms, the
-/// 26-line's Bresenham terms) of type Int: std::int64_t when every |U_b| < 2^59 (the terms stay
-/// within 2·max|U| plus one step, below 2^61; products are formed in 128 bits), __int128
-/// otherwise. Same arithmetic, same decisions; 64-bit state steps about twice as fast.
-template <class Int>
-class RayWalk {
- public:
-  /// The constructor's work after validation; c == nullptr: an empty ray.
-  void init(Coord p, const std::array<int, 3>& dims, const RayOptions& options,
-            const Grid3<std::uint8_t>* near, const RayConversion* c);
-  bool next(Coord& out);
-  bool is_exact() const { return m_exact; }
-  std::int32_t skip_within(const int lo[3], const int hi[3]);
-  std::int32_t jump_within(const int lo[3], const int hi[3]);
-  std::int32_t count_rest();
-  bool at_walk_voxel() const { return m_npending == 0; }
-  int sign(int axis) const { return m_s[axis]; }
-
- private:
-  enum class Mode : std::uint8_t { Done, Line26, Walk6, Walk6s, Mixed };
-
-  int choose() const;
-  void step6(int m);
-  void make_infinite(int m);
-  int tie_block(int m);  // supercover: queue the block, step to its diagonal; tied axes
-  void advance_line();   // Mixed: L(t) -> L(t+1)
-  bool block_free();     // Mixed: no object voxel in the 3x3x3 block around m_v
-  bool box_empty(const int lo[3], const int hi[3]) const;
-  bool next26(Coord& out);
-  bool next6(Coord& out);
-  bool next6s(Coord& out);
-  bool next_mixed(Coord& out);
-  bool pop_pending(Coord& out);
-
-  Mode m_mode = Mode::Done;
-  bool m_exact = true;
-  bool m_stop_after_pending = false;
-  bool m_free_valid = false;
-  bool m_supercover = false;
-  bool m_near_dilated = false;
-  std::uint8_t m_npending = 0, m_ipending = 0;
-  int m_dims[3] = {0, 0, 0};
-  int m_v[3] = {0, 0, 0};    // current voxel (6: the walk's state)
-  int m_s[3] = {0, 0, 0};    // sign(u_b)
-  int m_rem[3] = {0, 0, 0};  // 6: crossings left on each axis before the grid or segment end
-  bool m_seg_limited[3] = {false, false, false};
-  int m_rem0[3] = {0, 0, 0};  // 6: m_rem at construction (crossings made = m_rem0 − m_rem)
-  Int m_A[3] = {0, 0, 0};     // 6: |U_b|
-  Int m_e[3] = {0, 0, 0};     // 6: (2n_i+1)|U_j| − (2n_j+1)|U_i| for (i,j) = xy, xz, yz
-  Int m_de[3][3];  // 6: change of m_e when axis m steps (set by the constructor for 6 and Mixed)
-  // 26-line (26 and Mixed): driving axis, minor axes, Bresenham error terms.
-  int m_a = 0, m_b[2] = {1, 2};
-  int m_t = 0, m_t_last = 0;  // current slice; 26: last slice, Mixed: last 26-step slice
-  int m_line[2] = {0, 0};     // Mixed: minor coordinates of L(m_t)
-  Int m_r[2] = {0, 0};
-  Int m_w[2] = {0, 0};       // 2|U_b| for the minor axes
-  Int m_two_a = 0;           // 2|U_a|
-  bool m_has_final = false;  // 26 point target: voxel containing c_is still to append
-  Coord m_final{};
-  const std::uint8_t* m_near = nullptr;
-  std::ptrdiff_t m_stride[3] = {1, 0, 0};
-  int m_free_at[3] = {0, 0, 0};
-  Coord m_pending[7];  // supercover block voxels (m_npending of them are valid)
-};
-
-extern template class RayWalk<std::int64_t>;
-extern template class RayWalk<RayWide>;
-}  // namespace detail
-
 /// Stateful traversal: `next(out)` writes the next voxel and returns true, or returns false
 /// when the ray has ended. Cheap to construct (no allocation). Not thread-safe per object;
 /// use one per ray.
@@ -186,46 +107,40 @@ class DiscreteRay {
   /// `near` grid whose dims differ from `dims` (Mixed).
   DiscreteRay(Coord p, const RayTarget& target, const std::array<int, 3>& dims,
               const RayOptions& options, const Grid3<std::uint8_t>* near = nullptr);
-  bool next(Coord& out) { return m_narrow ? m_u.n.next(out) : m_u.w.next(out); }
+  bool next(Coord& out);
   /// True when the walk runs on 64-bit terms (every |U_b| < 2^59), false for 128-bit ones;
   /// the rays are the same (for tests and benchmarks).
   bool uses_64bit_state() const { return m_narrow; }
   /// False iff the conversion of u to integers had to round (see the file comment).
-  bool is_exact() const { return m_narrow ? m_u.n.is_exact() : m_u.w.is_exact(); }
+  bool is_exact() const;
   /// Consume the upcoming voxels of the ray while they lie in the box [lo, hi] (inclusive,
   /// index space), without listing them; returns how many were consumed. Afterwards next()
   /// continues with the first voxel outside the box, exactly as if those voxels had been
   /// listed by next(). Supported for TwentySix and Six with FixedAxisOrder (Supercover and
   /// Mixed: consumes nothing and returns 0). Cost: one integer step per consumed voxel, no
   /// memory reads.
-  std::int32_t skip_within(const int lo[3], const int hi[3]) {
-    return m_narrow ? m_u.n.skip_within(lo, hi) : m_u.w.skip_within(lo, hi);
-  }
+  std::int32_t skip_within(const int lo[3], const int hi[3]);
   /// Six with FixedAxisOrder: exactly skip_within (same voxels consumed, same state after,
   /// same return value), in O(1): the parameter where the walk leaves the box (or ends) is
   /// found by exact integer comparisons of crossing parameters (2n+1)/(2|U_b|), ties in the
   /// order x, y, z as next(), and every axis' DDA state is advanced by its number of
   /// crossings before it. Falls back to skip_within's stepping when |U| is too large for
   /// 128-bit products (>= 2^90) and for the other models.
-  std::int32_t jump_within(const int lo[3], const int hi[3]) {
-    return m_narrow ? m_u.n.jump_within(lo, hi) : m_u.w.jump_within(lo, hi);
-  }
+  std::int32_t jump_within(const int lo[3], const int hi[3]);
   /// Consume the rest of the ray; returns the number of voxels next() would still list.
-  std::int32_t count_rest() { return m_narrow ? m_u.n.count_rest() : m_u.w.count_rest(); }
+  std::int32_t count_rest();
   /// After next() returned a voxel: true unless it was a Supercover block voxel with more
   /// voxels of the same 2x2(x2) block still to come (the walk's own voxel comes last).
-  bool at_walk_voxel() const { return m_narrow ? m_u.n.at_walk_voxel() : m_u.w.at_walk_voxel(); }
+  bool at_walk_voxel() const;
   /// −1, 0 or +1: the direction of the ray on an axis (sign of U_b; 0 for a dropped or zero
   /// component and for an empty ray). Every listed voxel's coordinate moves only this way.
-  int sign(int axis) const { return m_narrow ? m_u.n.sign(axis) : m_u.w.sign(axis); }
+  int sign(int axis) const;
 
  private:
-  union Walks {
-    detail::RayWalk<std::int64_t> n;
-    detail::RayWalk<detail::RayWide> w;
-    Walks() : n() {}
-  };
-  Walks m_u;
+  /// The walk's state, a detail::RayWalk with 64-bit or 128-bit error terms
+  /// (src/ray/ray_walk.hpp), kept in place so that constructing a ray allocates nothing.
+  static constexpr std::size_t kStateBytes = 576;
+  alignas(16) unsigned char m_state[kStateBytes];
   bool m_narrow = true;
 };
 
