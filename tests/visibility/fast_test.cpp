@@ -11,6 +11,7 @@
 #include <climits>
 #include <random>
 
+#include "visibility/accel.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/surface/surface.hpp"
@@ -186,8 +187,8 @@ TEST(FastVisibility, EqualsReferenceOnRandomScenes) {
           VisibilityOptions opt;
           opt.rays = parse_ray_options(rays);
           opt.criterion = Criterion::parse(crit);
-          const std::string what = "seed " + std::to_string(seed) + " " + cam.option_syntax() +
-                                   " rays " + rays + " " + crit;
+          const std::string what =
+              "seed " + std::to_string(seed) + " " + to_string(cam) + " rays " + rays + " " + crit;
           std::vector<PointVisibility> ref;
           try {
             ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
@@ -231,8 +232,7 @@ TEST(FastVisibility, PackedEntryPointEqualsReference) {
         for (int threads : {1, 2}) {
           tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
           expect_same(ref, compute_visibility(labels, c.points, c.normals, cam, opt),
-                      "seed " + std::to_string(seed) + " " + cam.option_syntax() + " " + rays,
-                      failures);
+                      "seed " + std::to_string(seed) + " " + to_string(cam) + " " + rays, failures);
         }
       }
   }
@@ -271,10 +271,13 @@ TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
     EXPECT_EQ(a.label({-1, 0, 0}), Label::Empty);
     // empty_reach: brute force, growing the cube of bricks from each corner toward each octant
     // until it holds a non-empty in-grid brick (or reaches the cap).
-    const auto nb = a.brick_dims();
+    using Layout = detail::AccelLayout;
+    const Layout &la = detail::layout_of(a), &lb = detail::layout_of(b);
+    const auto nb = la.nb;
     auto empty_brick = [&](int x, int y, int z) {
       if (x < 0 || y < 0 || z < 0 || x >= nb[0] || y >= nb[1] || z >= nb[2]) return true;
-      return a.brick_table()[x + nb[0] * (y + nb[1] * z)] == VisibilityAccel::kEmptyBrick;
+      return la.bricks[static_cast<std::size_t>(x + nb[0] * (y + nb[1] * z))] ==
+             Layout::kEmptyBrick;
     };
     for (int o = 0; o < 8; ++o) {
       const int sx = o & 1 ? -1 : 1, sy = o & 2 ? -1 : 1, sz = o & 4 ? -1 : 1;
@@ -290,15 +293,15 @@ TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
               return true;
             };
             auto out = [&](int v, int n) { return v < 0 || v >= n; };
-            while (r < VisibilityAccel::kMaxReach && cube_empty(r + 1)) {
+            while (r < Layout::kMaxReach && cube_empty(r + 1)) {
               ++r;
               // Every larger cube only adds bricks outside the grid: all empty.
               if (out(x + sx * r, nb[0]) && out(y + sy * r, nb[1]) && out(z + sz * r, nb[2]))
-                r = VisibilityAccel::kMaxReach;
+                r = Layout::kMaxReach;
             }
             const std::size_t id = static_cast<std::size_t>(x + nb[0] * (y + nb[1] * z));
-            ASSERT_EQ(int(a.empty_reach(o)[id]), r) << o << ": " << x << "," << y << "," << z;
-            ASSERT_EQ(b.empty_reach(o)[id], a.empty_reach(o)[id]);
+            ASSERT_EQ(int(la.empty_reach(o)[id]), r) << o << ": " << x << "," << y << "," << z;
+            ASSERT_EQ(lb.empty_reach(o)[id], la.empty_reach(o)[id]);
           }
     }
   }
@@ -487,7 +490,7 @@ std::size_t expect_same_views(const Case& c, const VisibilityAccel& accel,
         opt.criterion = Criterion::parse(crit);
         const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
         expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
-                    cam.option_syntax() + " " + rays + " " + crit, failures);
+                    to_string(cam) + " " + rays + " " + crit, failures);
         for (const auto& r : ref) decided += r.state != PointState::BackFacing;
       }
   return decided;

@@ -19,16 +19,17 @@
 #include <climits>
 #include <optional>
 
+#include "visibility/accel.hpp"
 #include "visibility/detail.hpp"
 #include "vox/visibility/visibility.hpp"
 
 namespace vox {
 namespace {
 
-using Accel = VisibilityAccel;
-using MixedBrick = VisibilityAccel::MixedBrick;
-constexpr int kB = Accel::kBrick;
-constexpr int kBits = Accel::kBrickBits;
+using Layout = detail::AccelLayout;
+using MixedBrick = Layout::MixedBrick;
+constexpr int kB = Layout::kBrick;
+constexpr int kBits = Layout::kBrickBits;
 
 /// 8 labels packed 2 bits each (label n in bits 2n, 2n+1) -> surface and inside bytes.
 inline void split8(std::uint32_t chunk, std::uint8_t& surface, std::uint8_t& inside) {
@@ -83,7 +84,7 @@ static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<in
   for (int a = 0; a < 3; ++a) nb[a] = (n[a] + kB - 1) / kB;
   lo = {INT_MAX, INT_MAX, INT_MAX};
   hi = {INT_MIN, INT_MIN, INT_MIN};
-  table.assign(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2], Accel::kEmptyBrick);
+  table.assign(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2], Layout::kEmptyBrick);
   struct Slab {
     std::vector<std::pair<std::size_t, MixedBrick>> mixed;
     Coord lo{INT_MAX, INT_MAX, INT_MAX}, hi{INT_MIN, INT_MIN, INT_MIN};
@@ -127,7 +128,7 @@ static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<in
         const int cells = std::min(kB, n[0] - bx * kB) * (y1 - y0) * (z1 - z0);
         const std::size_t id = brick_id(nb, bx * kB, y0, z0);
         if (inside_count[bx] == cells) {
-          table[id] = Accel::kFullBrick;
+          table[id] = Layout::kFullBrick;
         } else {
           slab.mixed.emplace_back(id, tmp[bx]);
         }
@@ -141,7 +142,7 @@ static void build_bricks(const GridSpec& spec, const Chunk& chunk, std::array<in
   std::uint32_t base = 0;
   for (auto& s : slabs) {
     for (auto& [id, m] : s.mixed) {
-      table[id] = Accel::kFirstSlot + static_cast<std::uint32_t>(mixed.size());
+      table[id] = Layout::kFirstSlot + static_cast<std::uint32_t>(mixed.size());
       m.base = base;
       std::uint32_t r = 0;
       for (int w = 0; w < kB; ++w) {
@@ -180,7 +181,7 @@ static std::vector<std::uint8_t> empty_reach_of(const std::vector<std::uint32_t>
             static_cast<std::size_t>(x) +
             static_cast<std::size_t>(nb[0]) *
                 (static_cast<std::size_t>(y) + static_cast<std::size_t>(nb[1]) * z);
-        if (table[id] != VisibilityAccel::kEmptyBrick) {
+        if (table[id] != Layout::kEmptyBrick) {
           r[id] = 0;
           continue;
         }
@@ -194,72 +195,73 @@ static std::vector<std::uint8_t> empty_reach_of(const std::vector<std::uint32_t>
   return r;
 }
 
-void VisibilityAccel::build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occ,
-                                   const VisibilityAccelOptions& options) {
+/// What both constructors share once the bricks are built: the surface-point permutation (and
+/// the checks on `points`), the empty reach per octant, and the dilated occupancy for mixed rays.
+static void build_common(Layout& L, const SurfacePoints& points,
+                         const VisibilityAccelOptions& options) {
   std::size_t surfaces = 0;
-  for (const auto& m : m_mixed)
+  for (const auto& m : L.mixed)
     surfaces += static_cast<std::size_t>(m.rank[kB - 1] + std::popcount(m.surface[kB - 1]));
   if (points.size() != surfaces)
     throw InvalidInput("visibility: " + std::to_string(points.size()) +
                        " surface points given, the labels have " + std::to_string(surfaces) +
                        " surface voxels");
-  tbb::parallel_for(0, 8,
-                    [&](int o) { m_reach[o] = empty_reach_of(m_bricks, m_nb, o, kMaxReach); });
-  m_perm.assign(surfaces, -1);
+  tbb::parallel_for(
+      0, 8, [&](int o) { L.reach[o] = empty_reach_of(L.bricks, L.nb, o, Layout::kMaxReach); });
+  L.perm.assign(surfaces, -1);
   std::size_t prev = 0;
   for (std::size_t n = 0; n < points.size(); ++n) {
     const Coord c = points.points[n];
-    if (!m_spec.contains(c)) throw InvalidInput("visibility: surface point outside the grid");
-    const std::size_t lin = m_spec.linear(c);
+    if (!L.spec.contains(c)) throw InvalidInput("visibility: surface point outside the grid");
+    const std::size_t lin = L.spec.linear(c);
     if (n > 0 && lin <= prev)
       throw InvalidInput("visibility: surface points must be in increasing linear order");
     prev = lin;
-    const std::int32_t slot = rank_of(c);
+    const std::int32_t slot = L.rank_of(c);
     if (slot < 0) throw InvalidInput("visibility: a given surface point is not a surface voxel");
-    m_perm[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(n);
+    L.perm[static_cast<std::size_t>(slot)] = static_cast<std::int32_t>(n);
   }
   if (options.mixed_rays) {
-    Grid3<std::uint8_t> objects;
-    if (occ) {
-      objects = *occ;
-    } else {
-      objects = Grid3<std::uint8_t>(m_spec, 0);
-      tbb::parallel_for(0, m_spec.dims[2], [&](int k) {
-        for (int j = 0; j < m_spec.dims[1]; ++j)
-          for (int i = 0; i < m_spec.dims[0]; ++i)
-            objects.at({i, j, k}) = label({i, j, k}) != Label::Empty;
-      });
-    }
-    m_near = dilate26(objects);
+    Grid3<std::uint8_t> objects(L.spec, 0);
+    tbb::parallel_for(0, L.spec.dims[2], [&](int k) {
+      for (int j = 0; j < L.spec.dims[1]; ++j)
+        for (int i = 0; i < L.spec.dims[0]; ++i)
+          objects.at({i, j, k}) = L.label({i, j, k}) != Label::Empty;
+    });
+    L.near = dilate26(objects);
   }
 }
 
 VisibilityAccel::VisibilityAccel(const LabelGrid2& labels, const SurfacePoints& points,
-                                 const VisibilityAccelOptions& options)
-    : m_spec(labels.spec()) {
+                                 const VisibilityAccelOptions& options) {
+  auto L = std::make_shared<Layout>();
+  L->spec = labels.spec();
   const auto& w = labels.words();
   build_bricks(
-      m_spec, [&](std::size_t idx, int n) { return chunk_packed(w, idx, n); }, m_nb, m_bricks,
-      m_mixed, m_lo, m_hi);
-  build_common(points, nullptr, options);
+      L->spec, [&](std::size_t idx, int n) { return chunk_packed(w, idx, n); }, L->nb, L->bricks,
+      L->mixed, L->lo, L->hi);
+  build_common(*L, points, options);
+  m_layout = std::move(L);
 }
 
 VisibilityAccel::VisibilityAccel(const ClassifiedScene& scene, const SurfacePoints& points,
-                                 const VisibilityAccelOptions& options)
-    : m_spec(scene.spec()) {
-  if (scene.labels.spec().dims != m_spec.dims)
+                                 const VisibilityAccelOptions& options) {
+  auto L = std::make_shared<Layout>();
+  L->spec = scene.spec();
+  if (scene.labels.spec().dims != L->spec.dims)
     throw InvalidInput("visibility: labels and ids have different grids");
   const auto& l = scene.labels.data();
   build_bricks(
-      m_spec, [&](std::size_t idx, int n) { return chunk_dense(l, idx, n); }, m_nb, m_bricks,
-      m_mixed, m_lo, m_hi);
-  build_common(points, nullptr, options);
+      L->spec, [&](std::size_t idx, int n) { return chunk_dense(l, idx, n); }, L->nb, L->bricks,
+      L->mixed, L->lo, L->hi);
+  build_common(*L, points, options);
+  m_layout = std::move(L);
 }
 
-std::int32_t VisibilityAccel::rank_of(Coord c) const {
-  const std::uint32_t t = m_bricks[brick_id(m_nb, c.i, c.j, c.k)];
+std::int32_t Layout::rank_of(Coord c) const {
+  const std::uint32_t t = bricks[brick_index(c)];
   if (t < kFirstSlot) return -1;
-  const MixedBrick& m = m_mixed[t - kFirstSlot];
+  const MixedBrick& m = mixed[t - kFirstSlot];
   const int w = c.k & (kB - 1);
   const unsigned bit = static_cast<unsigned>((c.i & (kB - 1)) + kB * (c.j & (kB - 1)));
   if (!((m.surface[w] >> bit) & 1u)) return -1;
@@ -267,12 +269,12 @@ std::int32_t VisibilityAccel::rank_of(Coord c) const {
   return static_cast<std::int32_t>(m.base + m.rank[w] + std::popcount(below));
 }
 
-Label VisibilityAccel::label(Coord c) const {
-  if (!m_spec.contains(c)) return Label::Empty;
-  const std::uint32_t t = m_bricks[brick_id(m_nb, c.i, c.j, c.k)];
+Label Layout::label(Coord c) const {
+  if (!spec.contains(c)) return Label::Empty;
+  const std::uint32_t t = bricks[brick_index(c)];
   if (t == kEmptyBrick) return Label::Empty;
   if (t == kFullBrick) return Label::Inside;
-  const MixedBrick& m = m_mixed[t - kFirstSlot];
+  const MixedBrick& m = mixed[t - kFirstSlot];
   const int w = c.k & (kB - 1);
   const unsigned bit = static_cast<unsigned>((c.i & (kB - 1)) + kB * (c.j & (kB - 1)));
   if ((m.surface[w] >> bit) & 1u) return Label::Surface;
@@ -280,15 +282,35 @@ Label VisibilityAccel::label(Coord c) const {
   return Label::Empty;
 }
 
+const GridSpec& VisibilityAccel::spec() const {
+  return m_layout->spec;
+}
+std::size_t VisibilityAccel::point_count() const {
+  return m_layout->perm.size();
+}
+bool VisibilityAccel::has_mixed_rays() const {
+  return m_layout->near.size() != 0;
+}
+Coord VisibilityAccel::box_lo() const {
+  return m_layout->lo;
+}
+Coord VisibilityAccel::box_hi() const {
+  return m_layout->hi;
+}
+Label VisibilityAccel::label(Coord c) const {
+  return m_layout->label(c);
+}
+
 std::int32_t VisibilityAccel::point_index(Coord c) const {
-  if (!m_spec.contains(c)) return -1;
-  const std::int32_t r = rank_of(c);
-  return r < 0 ? -1 : m_perm[static_cast<std::size_t>(r)];
+  if (!m_layout->spec.contains(c)) return -1;
+  const std::int32_t r = m_layout->rank_of(c);
+  return r < 0 ? -1 : m_layout->perm[static_cast<std::size_t>(r)];
 }
 
 std::size_t VisibilityAccel::memory_bytes() const {
-  return m_bricks.size() * (sizeof(std::uint32_t) + m_reach.size()) +
-         m_mixed.size() * sizeof(MixedBrick) + m_perm.size() * sizeof(std::int32_t) + m_near.size();
+  const Layout& L = *m_layout;
+  return L.bricks.size() * (sizeof(std::uint32_t) + L.reach.size()) +
+         L.mixed.size() * sizeof(MixedBrick) + L.perm.size() * sizeof(std::int32_t) + L.near.size();
 }
 
 // ---- queries --------------------------------------------------------------------------------
@@ -330,7 +352,7 @@ struct StepTable {
 };
 
 struct Query {
-  const Accel& accel;
+  const Layout& layout;
   const std::vector<Vec3>& normals;
   const Camera& camera;
   const VisibilityOptions& options;
@@ -385,8 +407,8 @@ struct Query {
 
   /// Label of the in-grid voxel q of a non-empty brick t; sets m/w/bit for decide().
   Label label_in(std::uint32_t t, Coord q, const MixedBrick*& m, int& w, unsigned& bit) const {
-    if (t == Accel::kFullBrick) return Label::Inside;
-    m = mixed + (t - Accel::kFirstSlot);
+    if (t == Layout::kFullBrick) return Label::Inside;
+    m = mixed + (t - Layout::kFirstSlot);
     w = q.k & (kB - 1);
     bit = static_cast<unsigned>((q.i & (kB - 1)) + kB * (q.j & (kB - 1)));
     if ((m->surface[w] >> bit) & 1u) return Label::Surface;
@@ -418,7 +440,7 @@ struct Query {
     const auto size = static_cast<std::int32_t>(T.entries.size());
     std::int32_t steps = 0;
     PointVisibility out;
-    const std::uint8_t* reach = accel.empty_reach(octant_of(T.sign));
+    const std::uint8_t* reach = layout.empty_reach(octant_of(T.sign));
     for (std::int32_t i = 0; i < size;) {
       const auto& e = E[i];
       const Coord q{p.i + e.d[0], p.j + e.d[1], p.k + e.d[2]};
@@ -439,7 +461,7 @@ struct Query {
       }
       const std::size_t id = brick_id(nb, q.i, q.j, q.k);
       const std::uint32_t t = table[id];
-      if (t == Accel::kEmptyBrick && e.walk) {
+      if (t == Layout::kEmptyBrick && e.walk) {
         // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
         // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
         int blo[3], bhi[3];
@@ -455,7 +477,7 @@ struct Query {
         continue;
       }
       ++i;
-      if (t == Accel::kEmptyBrick) continue;
+      if (t == Layout::kEmptyBrick) continue;
       if (kind == Criterion::Kind::Skip && steps <= skip) continue;
       const MixedBrick* m = nullptr;
       int w = 0;
@@ -491,12 +513,12 @@ struct Query {
     RayOptions rays = options.rays;
     const bool use_near = rays.model == RayModel::Mixed;
     rays.near_is_dilated = true;
-    const Grid3<std::uint8_t>* near = use_near ? &accel.near26() : nullptr;
+    const Grid3<std::uint8_t>* near = use_near ? &layout.near : nullptr;
     DiscreteRay ray = camera.is_perspective()
-                          ? DiscreteRay(p, persp_target, accel.spec().dims, rays, near)
-                          : DiscreteRay(p, RayTarget::along(r), accel.spec().dims, rays, near);
+                          ? DiscreteRay(p, persp_target, spec.dims, rays, near)
+                          : DiscreteRay(p, RayTarget::along(r), spec.dims, rays, near);
     const int sign[3] = {ray.sign(0), ray.sign(1), ray.sign(2)};
-    const std::uint8_t* reach = accel.empty_reach(octant_of(sign));
+    const std::uint8_t* reach = layout.empty_reach(octant_of(sign));
     Coord q;
     std::int32_t steps = 0;
     PointVisibility out;
@@ -509,7 +531,7 @@ struct Query {
       }
       const std::size_t id = brick_id(nb, q.i, q.j, q.k);
       const std::uint32_t t = table[id];
-      if (t == Accel::kEmptyBrick) {
+      if (t == Layout::kEmptyBrick) {
         int blo[3], bhi[3];
         reach_box(q, reach, id, sign, blo, bhi);
         steps += ray.jump_within(blo, bhi);
@@ -539,19 +561,20 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
   if (mixed && !accel.has_mixed_rays())
     throw InvalidInput(
         "visibility: mixed rays need a VisibilityAccel built with mixed_rays = true");
-  const GridSpec& spec = accel.spec();
-  Query Q{accel,
+  const Layout& L = detail::layout_of(accel);
+  const GridSpec& spec = L.spec;
+  Query Q{L,
           normals,
           camera,
           options,
           spec,
-          accel.brick_table(),
-          accel.mixed_bricks(),
-          accel.perm(),
-          accel.brick_dims(),
+          L.bricks.data(),
+          L.mixed.data(),
+          L.perm.data(),
+          L.nb,
           {spec.dims[0], spec.dims[1], spec.dims[2]},
-          accel.box_lo(),
-          accel.box_hi(),
+          L.lo,
+          L.hi,
           options.parallel_eps * options.parallel_eps,
           options.criterion.kind,
           options.criterion.skip,

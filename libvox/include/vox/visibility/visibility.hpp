@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -75,20 +76,22 @@ struct VisibilityAccelOptions {
   bool mixed_rays = false;
 };
 
+class VisibilityAccel;
+namespace detail {
+struct AccelLayout;  // src/visibility/accel.hpp
+const AccelLayout& layout_of(const VisibilityAccel& accel);
+}  // namespace detail
+
 /// Acceleration structure of the fast path, built once per scene and reused for any number of
 /// views, criteria and ray models (index space). Built from 2-bit labels (no ClassifiedScene
 /// needed) or from a ClassifiedScene; it keeps no reference to its inputs.
 ///
-/// Layout: the grid is cut into bricks of 8^3 voxels. A brick is empty, full (every in-grid
-/// voxel Inside) or mixed; only mixed bricks store their voxels (a 512-bit surface mask, a
-/// 512-bit inside mask and per-slice ranks, ~150 bytes). The surface points are numbered in
-/// brick order; `perm` maps that number back to the index in `points`, so the normal of a
-/// surface voxel met by a ray is one brick lookup, one popcount and one array read. Plus the
-/// bounding box of all object voxels. Per brick and octant of ray directions, the largest cube
-/// of empty bricks from it toward the octant (empty_reach) lets a ray pass that cube at once.
-/// Memory: 4 + 8 bytes per brick (0.19 bit per voxel) + ~150 bytes per mixed brick + 4 bytes
-/// per surface point (+ 1 byte per voxel with mixed_rays).
-/// Immutable after construction; thread-safe.
+/// The grid is cut into bricks of 8^3 voxels; only bricks that hold both surface and other
+/// voxels store their voxels, the surface points are numbered in brick order, and per brick
+/// and octant of ray directions the reach of empty space is kept so a ray passes empty regions
+/// at once. Memory: 4 + 8 bytes per brick (0.19 bit per voxel) + ~150 bytes per mixed brick +
+/// 4 bytes per surface point (+ 1 byte per voxel with mixed_rays).
+/// Immutable after construction; thread-safe. Copies share the (immutable) structure.
 class VisibilityAccel {
  public:
   /// \pre points are exactly the Surface voxels of `labels`, in increasing linear order
@@ -98,9 +101,9 @@ class VisibilityAccel {
   VisibilityAccel(const ClassifiedScene& scene, const SurfacePoints& points,
                   const VisibilityAccelOptions& options = {});
 
-  const GridSpec& spec() const { return m_spec; }
-  std::size_t point_count() const { return m_perm.size(); }
-  bool has_mixed_rays() const { return m_near.size() != 0; }
+  const GridSpec& spec() const;
+  std::size_t point_count() const;
+  bool has_mixed_rays() const;
   /// Label of an in-grid voxel (Empty outside the grid).
   Label label(Coord c) const;
   /// Index in `points` of the surface voxel c, or −1 (c not a surface voxel).
@@ -108,46 +111,12 @@ class VisibilityAccel {
   /// Bytes held (tables, masks, permutation).
   std::size_t memory_bytes() const;
   /// Bounding box of the object voxels (lo > hi when there is none).
-  Coord box_lo() const { return m_lo; }
-  Coord box_hi() const { return m_hi; }
-
-  // --- internals shared with the implementation ---------------------------------------------
-  static constexpr int kBrickBits = 3;
-  static constexpr int kBrick = 1 << kBrickBits;
-  enum : std::uint32_t { kEmptyBrick = 0, kFullBrick = 1, kFirstSlot = 2 };
-  struct MixedBrick {
-    std::uint64_t surface[kBrick];  ///< bit x + 8y of word z (brick-local coordinates)
-    std::uint64_t inside[kBrick];
-    std::uint32_t base;          ///< brick-order number of its first surface voxel
-    std::uint16_t rank[kBrick];  ///< surface voxels in the words before word z
-  };
-  const std::uint32_t* brick_table() const { return m_bricks.data(); }
-  const MixedBrick* mixed_bricks() const { return m_mixed.data(); }
-  const std::int32_t* perm() const { return m_perm.data(); }
-  const std::array<int, 3>& brick_dims() const { return m_nb; }
-  const Grid3<std::uint8_t>& near26() const { return m_near; }
-  /// Empty-space reach toward an octant: octant o has bit a set when rays move toward −a on
-  /// axis a (toward +a, or not at all, otherwise). Per brick b: 0 for a non-empty brick, else
-  /// the side r (at most kMaxReach) of the largest cube of bricks with corner b that extends
-  /// toward the octant and holds no object voxel: every brick b + (σ0·d0, σ1·d1, σ2·d2),
-  /// 0 <= d_a < r, σ_a = ±1 as o says, is empty or outside the grid. A ray that moves
-  /// monotonically toward o (every discrete ray does, per axis) stays empty until it leaves
-  /// that cube through one of its three far faces.
-  const std::uint8_t* empty_reach(int octant) const { return m_reach[octant].data(); }
-  static constexpr int kMaxReach = 255;
+  Coord box_lo() const;
+  Coord box_hi() const;
 
  private:
-  void build_common(const SurfacePoints& points, const Grid3<std::uint8_t>* occupancy,
-                    const VisibilityAccelOptions& options);
-  std::int32_t rank_of(Coord c) const;  ///< brick-order number of surface voxel c, or −1
-  GridSpec m_spec;
-  std::array<int, 3> m_nb{0, 0, 0};
-  std::vector<std::uint32_t> m_bricks;  ///< kEmptyBrick, kFullBrick or kFirstSlot + slot
-  std::vector<MixedBrick> m_mixed;
-  std::vector<std::int32_t> m_perm;                  ///< brick-order number -> index in points
-  std::array<std::vector<std::uint8_t>, 8> m_reach;  ///< empty_reach()
-  Coord m_lo{0, 0, 0}, m_hi{-1, -1, -1};
-  Grid3<std::uint8_t> m_near;  ///< dilate26(objects), only with mixed_rays
+  friend const detail::AccelLayout& detail::layout_of(const VisibilityAccel& accel);
+  std::shared_ptr<const detail::AccelLayout> m_layout;
 };
 
 /// The fast path on a prebuilt structure: same contract and same results as
