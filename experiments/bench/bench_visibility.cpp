@@ -3,7 +3,7 @@
 // criterion, 6- and 26-rays, orthographic (0,0,−1) and perspective. Three ways to decide the
 // same points, in one run so that ratios are meaningful on a noisy machine:
 //  - BM_VisFast:      the fast path on a prebuilt VisibilityAccel, all threads (2 cores);
-//  - BM_VisReference: the plain walk (compute_visibility_reference), one thread;
+//  - BM_VisReference: the plain walk (VisibilityOptions::reference), one thread;
 //  - BM_VisExactMesh: exact mesh visibility (MeshReference, CGAL AABB), all threads.
 // BM_VisFast's counter eff_steps_per_s is the number of voxels the plain reference walks (the
 // steps of every ray, identical in both paths) divided by the fast path's time.
@@ -22,6 +22,7 @@
 
 #include "vox/exact/exact.hpp"
 #include "vox/mesh/primitive.hpp"
+#include "vox/normals/normals.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 #include "vox/voxelize/voxelize.hpp"
@@ -121,12 +122,13 @@ void BM_VisFast(benchmark::State& state) {
 
 void BM_VisReference(benchmark::State& state) {
   const auto& p = two_spheres(static_cast<int>(state.range(0)));
-  const auto opt = halfspace(static_cast<int>(state.range(1)));
+  auto opt = halfspace(static_cast<int>(state.range(1)));
+  opt.reference = true;
   const auto cam = camera(p, state.range(2) != 0);
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   std::vector<vox::PointVisibility> res;
   for (auto _ : state) {
-    res = vox::compute_visibility_reference(p.scene, p.points, p.normals, cam, opt);
+    res = vox::compute_visibility(p.scene, p.points, p.normals, cam, opt);
     benchmark::DoNotOptimize(res.data());
   }
   count(state, res, p);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // classify (parallel) and classify_packed (2-bit labels from bit boxes) against the plain
-// serial reference classify_reference, on random multi-object volumes, both borders, 1 and 2
-// threads, grids whose rows are not multiples of 32 or 64 voxels.
+// serial reference classify(.., {.reference = true}), on random multi-object volumes, both borders,
+// 1 and 2 threads, grids whose rows are not multiples of 32 or 64 voxels.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -64,7 +64,7 @@ TEST(ClassifyParallel, EqualsSerialReferenceOnRandomVolumes) {
     for (int objects : {1, 3}) {
       const Scene scene = random_scene(dims, ++seed, objects);
       for (Border b : {Border::Six, Border::TwentySix}) {
-        const ClassifiedScene ref = classify_reference(scene, b);
+        const ClassifiedScene ref = classify(scene, b, {.reference = true});
         for (int threads : {1, 2}) {
           const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                           static_cast<std::size_t>(threads));
@@ -190,13 +190,13 @@ TEST(ClassifyPacked, PackedSceneRoundTripsAndObjectsTouchingEachOtherAreSurface)
   EXPECT_EQ(labels.at({5, 2, 2}), Label::Surface);
   EXPECT_EQ(labels.at({6, 2, 2}), Label::Surface);
   EXPECT_EQ(labels.at({4, 2, 2}), Label::Inside);
-  EXPECT_TRUE(same_labels(labels, classify_reference(scene).labels));
+  EXPECT_TRUE(same_labels(labels, classify(scene, Border::Six, {.reference = true}).labels));
 }
 
 TEST(ClassifyPacked, RejectsBadBorder) {
   const Scene scene = test::make_scene({4, 4, 4}, [](Coord) { return ObjectId(1); });
   EXPECT_THROW(classify_packed(to_packed(scene), static_cast<Border>(18)), InvalidInput);
-  EXPECT_THROW(classify_reference(scene, static_cast<Border>(18)), InvalidInput);
+  EXPECT_THROW(classify(scene, static_cast<Border>(18), {.reference = true}), InvalidInput);
 }
 
 }  // namespace

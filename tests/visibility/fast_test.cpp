@@ -107,6 +107,12 @@ ClassifiedScene random_scene(unsigned seed) {
   return classify(std::move(s), Border::Six);
 }
 
+/// The plain walk (VisibilityOptions::reference) with the same options.
+std::vector<PointVisibility> reference(const Case& c, const Camera& cam, VisibilityOptions opt) {
+  opt.reference = true;
+  return compute_visibility(c.scene, c.points, c.normals, cam, opt);
+}
+
 Case make_case(ClassifiedScene scene, unsigned seed) {
   Case c{std::move(scene), {}, {}};
   c.points = surface_points(c.scene);
@@ -191,7 +197,7 @@ TEST(FastVisibility, EqualsReferenceOnRandomScenes) {
               "seed " + std::to_string(seed) + " " + to_string(cam) + " rays " + rays + " " + crit;
           std::vector<PointVisibility> ref;
           try {
-            ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+            ref = reference(c, cam, opt);
           } catch (const InvalidInput&) {  // centre in an object: every path refuses it
             EXPECT_THROW(compute_visibility(c.scene, c.points, c.normals, cam, opt), InvalidInput);
             EXPECT_THROW(compute_visibility(accel, c.points, c.normals, cam, opt), InvalidInput);
@@ -224,7 +230,7 @@ TEST(FastVisibility, PackedEntryPointEqualsReference) {
         opt.rays = parse_ray_options(rays);
         std::vector<PointVisibility> ref;
         try {
-          ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+          ref = reference(c, cam, opt);
         } catch (const InvalidInput&) {
           EXPECT_THROW(compute_visibility(labels, c.points, c.normals, cam, opt), InvalidInput);
           continue;
@@ -236,6 +242,25 @@ TEST(FastVisibility, PackedEntryPointEqualsReference) {
         }
       }
   }
+}
+
+TEST(FastVisibility, ReferenceOptionOnlyOnAClassifiedScene) {
+  const Case c = make_case(random_scene(47), 47);
+  ASSERT_GT(c.points.size(), 0u);
+  const Camera cam = Camera::orthographic(Vec3(0.3, -0.2, -1));
+  VisibilityOptions opt;
+  opt.reference = true;
+  const VisibilityAccel accel(c.scene, c.points);
+  EXPECT_THROW(compute_visibility(accel, c.points, c.normals, cam, opt), InvalidInput);
+  EXPECT_THROW(compute_visibility(pack(c.scene), c.points, c.normals, cam, opt), InvalidInput);
+  const auto ref = compute_visibility(c.scene, c.points, c.normals, cam, opt);
+  opt.reference = false;
+  int failures = 0;
+  expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt), "accel", failures);
+  // The deprecated name is the option (removed once its last callers have switched).
+  opt.reference = false;
+  expect_same(ref, compute_visibility_reference(c.scene, c.points, c.normals, cam, opt),
+              "compute_visibility_reference", failures);
 }
 
 TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {
@@ -488,7 +513,7 @@ std::size_t expect_same_views(const Case& c, const VisibilityAccel& accel,
         VisibilityOptions opt;
         opt.rays = parse_ray_options(rays);
         opt.criterion = Criterion::parse(crit);
-        const auto ref = compute_visibility_reference(c.scene, c.points, c.normals, cam, opt);
+        const auto ref = reference(c, cam, opt);
         expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt),
                     to_string(cam) + " " + rays + " " + crit, failures);
         for (const auto& r : ref) decided += r.state != PointState::BackFacing;

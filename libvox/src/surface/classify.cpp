@@ -42,10 +42,8 @@ void erode_x(const std::uint64_t* r, std::size_t wpr, std::uint64_t* out) {
   }
 }
 
-}  // namespace
-
-ClassifiedScene classify_reference(Scene scene, Border border) {
-  check_border(border);
+/// classify with options.reference: the plain serial loop.
+ClassifiedScene classify_plain(Scene scene, Border border) {
   const GridSpec spec = scene.spec();
   Grid3<Label> labels(spec, Label::Empty);
   const int n = static_cast<int>(border);  // the first 6 / all 26 offsets
@@ -64,8 +62,11 @@ ClassifiedScene classify_reference(Scene scene, Border border) {
   return ClassifiedScene{std::move(scene), std::move(labels), border};
 }
 
-ClassifiedScene classify(Scene scene, Border border) {
+}  // namespace
+
+ClassifiedScene classify(Scene scene, Border border, const ClassifyOptions& options) {
   check_border(border);
+  if (options.reference) return classify_plain(std::move(scene), border);
   const GridSpec spec = scene.spec();
   Grid3<Label> labels(spec, Label::Empty);
   const int n = static_cast<int>(border);  // the first 6 / all 26 offsets

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Shared by the reference walk (visibility.cpp) and the fast path (fast.cpp): the same input
-// checks and the same floating-point expression for the half-space test, so that both paths
-// take bit-identical decisions.
+// checks, the reference entry point and the same floating-point expression for the half-space test,
+// so that both paths take bit-identical decisions.
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "vox/visibility/visibility.hpp"
 
@@ -58,6 +60,21 @@ void check_camera_with(const GridSpec& spec, const Camera& camera, const ObjectA
           throw InvalidInput(msg.str());
         }
       }
+}
+
+/// compute_visibility with options.reference (visibility.cpp): point_visibility for every
+/// point, parallel over points.
+std::vector<PointVisibility> reference_visibility(const ClassifiedScene& scene,
+                                                  const SurfacePoints& points,
+                                                  const std::vector<Vec3>& normals,
+                                                  const Camera& camera,
+                                                  const VisibilityOptions& options);
+
+/// The reference is only there for a ClassifiedScene. \throws InvalidInput otherwise.
+inline void check_no_reference(const VisibilityOptions& options, const char* form) {
+  if (options.reference)
+    throw InvalidInput(std::string("visibility: the reference walk needs a ClassifiedScene, not ") +
+                       form);
 }
 
 inline void check_camera(const ClassifiedScene& scene, const Camera& camera) {

@@ -606,6 +606,7 @@ std::vector<PointVisibility> compute_visibility(const VisibilityAccel& accel,
                                                 const std::vector<Vec3>& normals,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options) {
+  detail::check_no_reference(options, "a VisibilityAccel");
   detail::check_camera_with(accel.spec(), camera, [&](Coord q) -> std::string {
     return accel.label(q) != Label::Empty ? "an object" : std::string();
   });
@@ -617,6 +618,7 @@ std::vector<PointVisibility> compute_visibility(const LabelGrid2& labels,
                                                 const std::vector<Vec3>& normals,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options) {
+  detail::check_no_reference(options, "packed labels");
   detail::check_inputs(points, normals, options);
   const VisibilityAccel accel(labels, points,
                               {.mixed_rays = options.rays.model == RayModel::Mixed});
@@ -628,6 +630,8 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const std::vector<Vec3>& normals,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options) {
+  if (options.reference)
+    return detail::reference_visibility(scene, points, normals, camera, options);
   detail::check_inputs(points, normals, options);
   detail::check_camera(scene, camera);  // names the object, as the reference does
   const VisibilityAccel accel(scene, points, {.mixed_rays = options.rays.model == RayModel::Mixed});

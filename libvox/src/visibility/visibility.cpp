@@ -135,7 +135,7 @@ PointVisibility point_visibility(const ClassifiedScene& scene, std::size_t n,
   return out;
 }
 
-std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
+std::vector<PointVisibility> detail::reference_visibility(const ClassifiedScene& scene,
                                                           const SurfacePoints& points,
                                                           const std::vector<Vec3>& normals,
                                                           const Camera& camera,

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vox/core/packed.hpp"
@@ -15,14 +16,26 @@
 
 namespace vox {
 
+/// How classify computes the labels (the same labels either way).
+struct ClassifyOptions {
+  /// false (default): parallel over slices (TBB); interior voxels read their neighbours at
+  /// precomputed offsets, without bounds checks. true: the plain serial loop (the implementation
+  /// the default replaced), kept as the reference that tests compare classify and classify_packed
+  /// against.
+  bool reference = false;
+};
+
 /// Classify every voxel of every object: Surface if (border6) 6-adjacent / (border26)
 /// 26-adjacent to a voxel not in the same object (out-of-grid counts as empty), else Inside.
-/// Parallel (TBB), linear in the voxels.
-ClassifiedScene classify(Scene scene, Border border = Border::Six);
+/// Linear in the voxels. \throws InvalidInput for a border other than 6/26.
+ClassifiedScene classify(Scene scene, Border border = Border::Six,
+                         const ClassifyOptions& options = {});
 
-/// The plain serial classification (the implementation classify replaced), kept as the
-/// reference that tests compare classify and classify_packed against.
-ClassifiedScene classify_reference(Scene scene, Border border = Border::Six);
+/// Deprecated: classify(scene, border, {.reference = true}). Removed once its last callers
+/// (experiments/bench/bench_surface.cpp) have switched.
+inline ClassifiedScene classify_reference(Scene scene, Border border = Border::Six) {
+  return classify(std::move(scene), border, {.reference = true});
+}
 
 /// classify for a packed scene: the same labels (label(v) = classify(to_scene(scene)).labels[v])
 /// in 2 bits per voxel. Word-parallel: a row's inside bits are the AND of the x-eroded rows of

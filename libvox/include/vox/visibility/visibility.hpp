@@ -48,12 +48,17 @@ struct VisibilityOptions {
   RayOptions rays{};
   /// |N⊥| ≤ parallel_eps (N_q parallel to the projection ray) ⇒ q occludes (halfspace).
   double parallel_eps = 1e-9;
+  /// true: the plain implementation (dense labels, one DiscreteRay per point, every voxel read
+  /// up to the deciding voxel or the grid exit), the reference the fast path is
+  /// tested against; same results. Only compute_visibility on a ClassifiedScene has it (the
+  /// VisibilityAccel and LabelGrid2 forms throw InvalidInput).
+  bool reference = false;
 };
 
 /// Decide every surface point (same order as `points`, normals aligned with it). Parallel over
 /// points (TBB); the output does not depend on the thread count. Uses the fast path
-/// (VisibilityAccel, built here for this call); the result is identical to
-/// compute_visibility_reference (state, blocker and steps; tested).
+/// (VisibilityAccel, built here for this call) unless options.reference; the result is the
+/// same either way (state, blocker and steps; tested).
 /// \throws InvalidInput if the perspective centre lies in an object voxel or outside is NaN.
 std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const SurfacePoints& points,
@@ -61,14 +66,16 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options);
 
-/// The plain implementation (dense labels, one DiscreteRay per point, every voxel read up to
-/// the deciding voxel or the grid exit): the reference the fast path is tested against.
-/// Same contract as compute_visibility.
-std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
-                                                          const SurfacePoints& points,
-                                                          const std::vector<Vec3>& normals,
-                                                          const Camera& camera,
-                                                          const VisibilityOptions& options);
+/// Deprecated: compute_visibility with options.reference = true. Removed once its last callers
+/// (tests/scene/load_test.cpp) have switched.
+inline std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
+                                                                 const SurfacePoints& points,
+                                                                 const std::vector<Vec3>& normals,
+                                                                 const Camera& camera,
+                                                                 VisibilityOptions options) {
+  options.reference = true;
+  return compute_visibility(scene, points, normals, camera, options);
+}
 
 struct VisibilityAccelOptions {
   /// Also build the 26-dilated occupancy that RayModel::Mixed needs (1 byte per voxel, dense:
@@ -119,8 +126,8 @@ class VisibilityAccel {
   std::shared_ptr<const detail::AccelLayout> m_layout;
 };
 
-/// The fast path on a prebuilt structure: same contract and same results as
-/// compute_visibility_reference. `points` and `normals` as given to the accel's constructor
+/// The fast path on a prebuilt structure: same contract and same results as compute_visibility
+/// with options.reference. `points` and `normals` as given to the accel's constructor
 /// (normals may differ between calls). Cost: ortho rays share one precomputed step table;
 /// empty bricks are passed in one jump along the same discrete ray, the walk stops deciding
 /// once the ray has left the objects' bounding box. Parallel over points (TBB).
