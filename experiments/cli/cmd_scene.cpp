@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `vox voxelize` and `vox check`.
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "common.hpp"
 #include "vox/io/points.hpp"
@@ -42,7 +43,10 @@ Runner add_voxelize(CLI::App& app) {
     Stopwatch sw;
     LoadedScene ls = load_scene(*args);
     print_scene_summary(ls);
-    write_vol(*out, ls.dense().scene, {.compress = *compress});
+    if (ls.storage() == Storage::Packed)  // streamed from the bit boxes, no dense id grid
+      write_vol(*out, ls.packed(), {.compress = *compress});
+    else
+      write_vol(*out, ls.dense().scene, {.compress = *compress});
     std::printf("wrote %s (%.2f s)\n", out->c_str(), sw.seconds());
     print_stats(*args, ls);
     return 0;
@@ -53,20 +57,18 @@ Runner add_voxelize(CLI::App& app) {
 int print_topology(const LoadedScene& ls, bool json, int examples) {
   CheckOptions opt;
   opt.max_examples = examples;
-  std::ostringstream js;
-  js << "{\"scene\":" << json_str(ls.description())
-     << ",\"border\":" << static_cast<int>(ls.border()) << ",\"dims\":[" << ls.spec().dims[0] << ","
-     << ls.spec().dims[1] << "," << ls.spec().dims[2] << "],\"objects\":[";
+  nlohmann::ordered_json js;
+  js["scene"] = ls.description();
+  js["border"] = static_cast<int>(ls.border());
+  js["dims"] = {ls.spec().dims[0], ls.spec().dims[1], ls.spec().dims[2]};
+  js["objects"] = nlohmann::ordered_json::array();
   int failed = 0;
-  bool first_obj = true;
   for (const auto& obj : ls.objects()) {
     const auto checks = ls.check(obj.id, opt);
     if (!json)
       std::printf("object %d (%s): %zu voxels\n", int(obj.id), obj.name.c_str(), obj.voxels);
-    js << (first_obj ? "" : ",") << "{\"id\":" << obj.id << ",\"name\":" << json_str(obj.name)
-       << ",\"voxels\":" << obj.voxels << ",\"checks\":[";
-    first_obj = false;
-    bool first = true;
+    nlohmann::ordered_json jo = {{"id", obj.id}, {"name", obj.name}, {"voxels", obj.voxels}};
+    jo["checks"] = nlohmann::ordered_json::array();
     for (const auto& c : checks) {
       failed += !c.pass;
       if (!json) {
@@ -80,26 +82,19 @@ int print_topology(const LoadedScene& ls, bool json, int examples) {
                     hist.empty() ? "" : ("  [" + hist.substr(1) + "]").c_str(),
                     ex.empty() ? "" : "  e.g.", ex.c_str());
       }
-      js << (first ? "" : ",") << "{\"name\":" << json_str(c.name)
-         << ",\"pass\":" << (c.pass ? "true" : "false") << ",\"tested\":" << c.tested
-         << ",\"failed\":" << c.failed << ",\"fraction\":" << c.fraction
-         << ",\"detail\":" << json_str(c.detail) << ",\"examples\":[";
-      for (std::size_t n = 0; n < c.examples.size(); ++n)
-        js << (n ? "," : "") << "[" << c.examples[n].i << "," << c.examples[n].j << ","
-           << c.examples[n].k << "]";
-      js << "],\"histogram\":{";
-      bool fh = true;
-      for (const auto& [k, v] : c.histogram) {
-        js << (fh ? "" : ",") << json_str(k) << ":" << v;
-        fh = false;
-      }
-      js << "}}";
-      first = false;
+      nlohmann::ordered_json jc = {{"name", c.name},         {"pass", c.pass},
+                                   {"tested", c.tested},     {"failed", c.failed},
+                                   {"fraction", c.fraction}, {"detail", c.detail}};
+      jc["examples"] = nlohmann::ordered_json::array();
+      for (const auto& e : c.examples) jc["examples"].push_back({e.i, e.j, e.k});
+      jc["histogram"] = nlohmann::ordered_json::object();
+      for (const auto& [k, v] : c.histogram) jc["histogram"][k] = v;
+      jo["checks"].push_back(std::move(jc));
     }
-    js << "]}";
+    js["objects"].push_back(std::move(jo));
   }
-  js << "]}";
-  if (json) std::printf("%s\n", js.str().c_str());
+  if (json)
+    std::printf("%s\n", js.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return failed;
 }
 

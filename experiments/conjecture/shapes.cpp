@@ -7,6 +7,7 @@
 #include <set>
 
 #include "vox/core/error.hpp"
+#include "vox/scene/load.hpp"
 #include "vox/voxelize/voxelize.hpp"
 
 namespace vox::conjecture {
@@ -606,12 +607,8 @@ Shape generate_shape(const ShapeSpec& spec) {
       break;
     }
     case Family::Mesh: {
-      TriangleMesh m = read_mesh(spec.mesh);
-      const MeshReport rep = validate(m);
-      if (!rep.is_closed() || !rep.is_manifold() || !rep.is_oriented() || rep.duplicate_faces ||
-          rep.self_intersections)
-        throw InvalidInput(spec.mesh.string() + ": " + rep.defects() +
-                           " (the conjecture study needs closed, valid meshes)");
+      // The scene layer's mesh policy, with nothing allowed: closed, valid meshes only.
+      TriangleMesh m = load_mesh(spec.mesh.string(), MeshPolicy{});
       const Eigen::Matrix3d R = r.rotation();
       Eigen::AlignedBox3d b0 = bounding_box(m);
       const Vec3 c0 = b0.center();

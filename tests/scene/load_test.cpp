@@ -192,3 +192,17 @@ TEST(SceneLoad, MeshPolicyRefusesAndAllowsWithNotes) {
   EXPECT_THROW(load_scene(std::vector<SceneInput>{}, {}), InvalidInput);
   EXPECT_THROW(load({"paper:nothing"}, Storage::Auto), Error);
 }
+
+TEST(SceneLoad, VoxelScenesInMemory) {
+  const LoadedScene d = load({"paper:two-cuboids"}, Storage::Dense, 24);
+  for (Storage st : {Storage::Auto, Storage::Packed}) {
+    LoadOptions o;
+    o.storage = st;
+    const LoadedScene v = load_scene(d.dense().scene, d.geometry(), o);
+    EXPECT_EQ(v.storage(), st == Storage::Auto ? Storage::Dense : Storage::Packed);
+    expect_same_scene(v, d);
+    const NormalSpec tn = NormalSpec::parse("true");
+    EXPECT_EQ(v.normals(tn), d.normals(tn));
+  }
+  EXPECT_THROW(load_scene(Scene{}, SceneGeometry{}), InvalidInput);
+}

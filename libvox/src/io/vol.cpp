@@ -17,6 +17,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -39,15 +40,10 @@ namespace {
 constexpr std::size_t kMaxHeaderLines = 64;  // DGtal's MAX_HEADERNUMLINES
 }  // namespace
 
-std::string format_vol(const VoxelValues& v, bool compress, const Reporter& fail) {
-  const GridSpec& spec = v.spec;
-  std::string bytes(v.values.size(), '\0');
-  for (std::size_t n = 0; n < v.values.size(); ++n) {
-    if (v.values[n] > 255)
-      fail.input("object id " + std::to_string(v.values[n]) + " at voxel " + std::to_string(n) +
-                 " does not fit a .vol byte (ids must be <= 255)");
-    bytes[n] = static_cast<char>(v.values[n]);
-  }
+namespace {
+
+/// The header: every line up to and including ".".
+std::string vol_header(const GridSpec& spec, VolumeLabels labels, bool compress) {
   std::string out;
   const char* axes[] = {"X", "Y", "Z"};
   for (int a = 0; a < 3; ++a)
@@ -56,7 +52,7 @@ std::string format_vol(const VoxelValues& v, bool compress, const Reporter& fail
     out += std::string(axes[a]) + ": " + std::to_string(spec.dims[a]) + "\n";
   out += "Voxel-Size: 1\nAlpha-Color: 0\nVoxel-Endian: 0\nInt-Endian: 0123\n";
   out += compress ? "Version: 3\n" : "Version: 2\n";
-  out += std::string("Vox-Labels: ") + labels_name(v.labels) + "\nVox-Origin: ";
+  out += std::string("Vox-Labels: ") + labels_name(labels) + "\nVox-Origin: ";
   for (int a = 0; a < 3; ++a) {
     if (a) out += ' ';
     append_double(out, spec.origin[a]);
@@ -64,6 +60,20 @@ std::string format_vol(const VoxelValues& v, bool compress, const Reporter& fail
   out += "\nVox-Voxel-Size: ";
   append_double(out, spec.h);
   out += "\n.\n";
+  return out;
+}
+
+}  // namespace
+
+std::string format_vol(const VoxelValues& v, bool compress, const Reporter& fail) {
+  std::string bytes(v.values.size(), '\0');
+  for (std::size_t n = 0; n < v.values.size(); ++n) {
+    if (v.values[n] > 255)
+      fail.input("object id " + std::to_string(v.values[n]) + " at voxel " + std::to_string(n) +
+                 " does not fit a .vol byte (ids must be <= 255)");
+    bytes[n] = static_cast<char>(v.values[n]);
+  }
+  std::string out = vol_header(v.spec, v.labels, compress);
   out += compress ? deflate_bytes(bytes, ZFormat::Zlib, fail) : bytes;
   return out;
 }
@@ -174,6 +184,65 @@ VoxelValues parse_vol(std::string_view data, const Reporter& fail) {
 
 void write_vol(const fs::path& path, const Scene& scene, const VolWriteOptions& options) {
   write_volume(path, scene, {.compress = options.compress}, VolumeFormat::Vol);
+}
+
+void write_vol(const fs::path& path, const PackedScene& scene, const VolWriteOptions& options) {
+  const detail::Reporter fail{path};
+  const GridSpec& spec = scene.spec;
+  for (int a = 0; a < 3; ++a)
+    if (spec.dims[a] <= 0) fail.input("cannot write an empty grid (dims must be > 0)");
+  if (static_cast<std::uint64_t>(spec.size()) > detail::kMaxVolumeVoxels)
+    fail.input("grid too large (more than 2^31 voxels)");
+  if (!spec.origin.allFinite() || !std::isfinite(spec.h) || spec.h <= 0)
+    fail.input("grid origin and voxel size must be finite (and h > 0)");
+  for (const auto& o : scene.objects)
+    if (o.info.id > 255 && o.bits.count())
+      fail.input("object id " + std::to_string(o.info.id) +
+                 " does not fit a .vol byte (ids must be <= 255)");
+  AtomicFileWriter file(path);
+  file.append(detail::vol_header(spec, VolumeLabels::ObjectId, options.compress));
+  z_stream zs{};
+  if (options.compress && deflateInit(&zs, Z_DEFAULT_COMPRESSION) != Z_OK)
+    fail.io("zlib initialisation failed");
+  const std::size_t nx = static_cast<std::size_t>(spec.dims[0]);
+  const std::size_t sxy = nx * static_cast<std::size_t>(spec.dims[1]);
+  std::string slice(sxy, '\0'), out;
+  std::vector<char> buf(1 << 16);
+  for (int k = 0; k < spec.dims[2]; ++k) {
+    std::fill(slice.begin(), slice.end(), '\0');
+    for (const auto& o : scene.objects) {
+      const BoxBits& b = o.bits;
+      if (k < b.lo().k || k >= b.hi().k) continue;
+      for (int j = 0; j < b.dims()[1]; ++j) {
+        const std::uint64_t* row = b.row(j, k - b.lo().k);
+        char* dst = slice.data() + static_cast<std::size_t>(b.lo().j + j) * nx + b.lo().i;
+        for (std::size_t w = 0; w < b.words_per_row(); ++w)
+          for (std::uint64_t x = row[w]; x; x &= x - 1)
+            dst[w * 64 + static_cast<std::size_t>(std::countr_zero(x))] =
+                static_cast<char>(o.info.id);
+      }
+    }
+    if (!options.compress) {
+      file.append(slice);
+      continue;
+    }
+    const bool last = k + 1 == spec.dims[2];
+    zs.next_in = reinterpret_cast<Bytef*>(slice.data());
+    zs.avail_in = static_cast<uInt>(slice.size());
+    int rc = Z_OK;
+    do {
+      zs.next_out = reinterpret_cast<Bytef*>(buf.data());
+      zs.avail_out = static_cast<uInt>(buf.size());
+      rc = deflate(&zs, last ? Z_FINISH : Z_NO_FLUSH);
+      if (rc == Z_STREAM_ERROR) {
+        deflateEnd(&zs);
+        fail.io("zlib compression failed");
+      }
+      file.append(std::string_view(buf.data(), buf.size() - zs.avail_out));
+    } while (zs.avail_out == 0 || (last && rc != Z_STREAM_END));
+  }
+  if (options.compress) deflateEnd(&zs);
+  file.commit();
 }
 
 Scene read_vol(const fs::path& path) {

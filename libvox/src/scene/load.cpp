@@ -288,7 +288,9 @@ const LabelGrid2& LoadedScene::labels() const {
 std::vector<Vec3> LoadedScene::normals(const NormalSpec& spec, NormalStats* stats) const {
   Stopwatch sw;
   std::vector<Vec3> out;
-  const bool packable = spec.kind == NormalSpec::Kind::ThurmerWuthrich;
+  // tw / zh read the object's bit box, true normals only the points: no dense form needed.
+  const bool packable =
+      spec.kind == NormalSpec::Kind::ThurmerWuthrich || spec.kind == NormalSpec::Kind::True;
   if (m_impl->storage == Storage::Packed && packable) {
     out = estimate_normals(m_impl->packed, m_impl->points, spec, &m_impl->geometry, stats);
   } else {
@@ -428,6 +430,27 @@ LoadedScene load_scene(std::vector<SceneInput> inputs, const LoadOptions& option
     if (!s.description.empty()) s.description += ' ';
     s.description += in.name;
   }
+  return out;
+}
+
+LoadedScene load_scene(Scene scene, SceneGeometry geometry, const LoadOptions& options) {
+  LoadedScene out;
+  LoadedScene::Impl& s = *out.m_impl;
+  s.border = options.border;
+  bool any = false;
+  for (const auto& o : scene.objects) any = any || o.voxels > 0;
+  if (!any) throw InvalidInput("load_scene: the scene has no object voxel");
+  s.spec = scene.spec();
+  s.geometry = std::move(geometry);
+  if (s.geometry.solid_of.empty()) s.geometry.solid_of.assign(65536, -1);
+  for (const auto& o : scene.objects) {
+    if (!s.description.empty()) s.description += ' ';
+    s.description += o.name;
+  }
+  if (options.storage == Storage::Packed)
+    finish_packed(s, to_packed(scene));
+  else
+    finish_dense(s, std::move(scene));
   return out;
 }
 

@@ -22,6 +22,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vox/core/packed.hpp"
 #include "vox/core/scene.hpp"
 
 namespace vox {
@@ -75,6 +76,10 @@ struct VolWriteOptions {
 
 /// Write a scene's object ids (ids must be ≤ 255) atomically. \throws IoError, InvalidInput.
 void write_vol(const std::filesystem::path& path, const Scene& scene,
+               const VolWriteOptions& options = {});
+/// The same file from a packed scene, streamed slice by slice (memory: one slice, nx·ny bytes,
+/// plus zlib's state; no dense id grid): byte-identical to write_vol of to_scene(scene).
+void write_vol(const std::filesystem::path& path, const PackedScene& scene,
                const VolWriteOptions& options = {});
 
 /// Read a `.vol` (Version 2 or 3). Every non-zero value becomes an object id. Truncated,

@@ -129,6 +129,7 @@ class LoadedScene {
   std::unique_ptr<Impl> m_impl;
   friend LoadedScene load_scene(const std::vector<std::string>&, const LoadOptions&);
   friend LoadedScene load_scene(std::vector<SceneInput>, const LoadOptions&);
+  friend LoadedScene load_scene(Scene, SceneGeometry, const LoadOptions&);
 };
 
 /// Built-in scenes: "paper:two-spheres" (Fig. 6, default 75^3), "paper:two-cuboids" (Fig. 7,
@@ -151,6 +152,12 @@ LoadedScene load_scene(const std::vector<std::string>& sources, const LoadOption
 /// Load from solids in memory (meshes are validated by options.mesh as files are; default
 /// resolution 64). Names are the inputs' names.
 LoadedScene load_scene(std::vector<SceneInput> inputs, const LoadOptions& options = {});
+
+/// Load a voxel scene already in memory (e.g. generated shapes): classify and list its surface
+/// points; `geometry` (may be empty) gives the continuous solids for `true` normals and the mesh
+/// reference. Storage Auto keeps it dense (Packed: to_packed). Grid options are ignored.
+/// \throws InvalidInput for a scene without object voxels.
+LoadedScene load_scene(Scene scene, SceneGeometry geometry, const LoadOptions& options = {});
 
 /// Read and validate one mesh file by the policy (notes get what was allowed).
 TriangleMesh load_mesh(const std::string& path, const MeshPolicy& policy,
