@@ -24,13 +24,13 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
   row.set("cell", std::to_string(cell.index));
   row.set("cell_key", cell.key);
   for (const auto& [k, v] : cell.params) row.set(k, v);
-  const GridSpec& g = st.scene.spec();
+  const GridSpec& g = st.spec();
   row.set("dims", std::to_string(g.dims[0]) + "x" + std::to_string(g.dims[1]) + "x" +
                       std::to_string(g.dims[2]));
   row.set("h", num(g.h));
-  row.set("objects", num(st.scene.scene.objects.size()));
-  row.set("surface_points", num(st.points.size()));
-  row.set("inside_points", num(st.inside));
+  row.set("objects", num(st.loaded.objects().size()));
+  row.set("surface_points", num(st.points().size()));
+  row.set("inside_points", num(st.loaded.inside_count()));
   row.set("time_voxelize", secs(st.t_voxelize));
   row.set("time_classify", secs(st.t_classify));
 
@@ -41,7 +41,7 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
   if (cfg.scene(cell.get("scene")).has_geometry())
     err = angular_error(ne.normals, normals_of(st, "true").normals);
   if (!cfg.has_cameras) {
-    row.set("normal_points", num(st.points.size()));
+    row.set("normal_points", num(st.points().size()));
     if (err) {
       row.set("normal_err_mean", num(err->mean));
       row.set("normal_err_rms", num(err->rms));
@@ -62,7 +62,7 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
   vo.criterion = Criterion::parse(cell.get("criterion"));
   vo.rays = parse_ray_options(cell.get("rays"));
   Stopwatch sv;
-  const auto vis = compute_visibility(st.scene, st.points, ne.normals, cam, vo);
+  const auto vis = st.loaded.visibility(ne.normals, cam, vo);
   row.set("time_visibility", secs(sv.seconds()));
   std::array<std::size_t, 4> counts{};
   std::size_t steps = 0;
@@ -88,11 +88,9 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
     mo.tau_image_px = std::stod(cell.get("tau_image_px"));
     mo.tau_depth_voxels = std::stod(cell.get("tau_depth_voxels"));
     Stopwatch sm;
-    const CubeSolids cubes(st.scene.scene);
-    const ExactSolids& solids = reference == "mesh" ? static_cast<const ExactSolids&>(*st.mesh_ref)
-                                                    : static_cast<const ExactSolids&>(cubes);
-    const Metrics m = compute_metrics(st.scene, st.points, vis, ex->flags, ex->image, solids, cam,
-                                      mo, ex->has_coverage ? &ex->coverage : nullptr);
+    const ExactSolids& solids = reference_of(cfg, st, reference).solids();
+    const Metrics m = compute_metrics(st.spec(), st.points(), vis, ex->flags, ex->image, solids,
+                                      cam, mo, ex->has_coverage ? &ex->coverage : nullptr);
     row.set("time_metrics", secs(sm.seconds()));
     // Every metric column from the one list (metric_columns), counts as integers.
     for (const MetricField* f : metric_columns(cfg))
@@ -102,7 +100,7 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
 
   if (is_ray_pair_cell(cfg, cell))  // config key ray_pairs (ray_pairs.hpp)
     write_ray_pair_cell(
-        cfg, cell, {st.scene, st.points, ne.normals, cam, vo, vis},
+        cfg, cell, {st.loaded.dense(), st.points(), ne.normals, cam, vo, vis},
         [&](const std::string& ref) -> const std::vector<std::uint8_t>* {
           if (ref == "mesh" && !cfg.scene(cell.get("scene")).has_geometry()) return nullptr;
           return &exact_of(cfg, st, cs.label, ref, cam).flags;
@@ -117,15 +115,15 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
     const fs::path dir = ctx.out / "images";
     fs::create_directories(dir);
     write_png(dir / (cell.key + ".png"),
-              render_visible_points(g, st.points, ne.normals, vis, cam, frame, so));
+              render_visible_points(g, st.points(), ne.normals, vis, cam, frame, so));
     row.set("image", "images/" + cell.key + ".png");
     if (ex && (cfg.images.exact || cfg.images.errors)) {
-      if (!ex->render_image) ex->render_image = depth_image(st, reference, cam, frame);
+      if (!ex->render_image) ex->render_image = reference_of(cfg, st, reference).depth(cam, frame);
       if (cfg.images.exact)
         write_png(dir / (cell.key + "-exact.png"), render_depth_image(*ex->render_image, cam));
       if (cfg.images.errors)
         write_png(dir / (cell.key + "-errors.png"),
-                  render_error_overlay(*ex->render_image, cam, g, st.points, vis, ex->flags, {}));
+                  render_error_overlay(*ex->render_image, cam, g, st.points(), vis, ex->flags, {}));
     }
     row.set("time_render", secs(sr.seconds()));
   }

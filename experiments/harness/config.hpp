@@ -36,7 +36,8 @@ struct SceneSpec {
   std::string builtin;           ///< "paper:two-spheres" | "paper:two-cuboids" | ""
   std::filesystem::path volume;  ///< a .vol file, or empty
   std::vector<SolidSpec> solids;
-  bool allow_open = false;
+  bool allow_open = false;                ///< open / non-manifold meshes (the scene layer's policy)
+  bool allow_self_intersections = false;  ///< self-intersecting meshes
   int default_resolution = 64;
   bool has_geometry() const { return volume.empty(); }
 };

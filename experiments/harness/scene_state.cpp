@@ -2,10 +2,8 @@
 #include "scene_state.hpp"
 
 #include "text_util.hpp"
-#include "vox/io/volume.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
-#include "vox/normals/normals.hpp"
 
 namespace vox::harness {
 
@@ -15,20 +13,10 @@ namespace {
 
 std::vector<SceneInput> scene_inputs(const SceneSpec& s) {
   std::vector<SceneInput> in;
-  if (!s.builtin.empty()) {
-    const auto prims = s.builtin == "paper:two-spheres" ? paper_two_spheres() : paper_two_cuboids();
-    for (const auto& p : prims) in.push_back({p.name.empty() ? p.describe() : p.name, p});
-    return in;
-  }
+  if (!s.builtin.empty()) return builtin_scene(s.builtin);
   for (const auto& sol : s.solids) {
     if (sol.kind == SolidSpec::Kind::Mesh) {
-      TriangleMesh mesh = read_mesh(sol.path);
-      const MeshReport rep = validate(mesh);
-      const bool open = !rep.is_closed() || !rep.is_manifold() || !rep.is_oriented() ||
-                        rep.duplicate_faces || rep.self_intersections;
-      if (open && !s.allow_open)
-        throw InvalidInput(sol.path.string() + ": " + rep.defects() +
-                           " (refused: set allow_open: true in the scene to voxelize it anyway)");
+      const TriangleMesh mesh = read_mesh(sol.path);  // validated by load_scene
       Eigen::Affine3d A = Eigen::Affine3d::Identity();
       A.translate(sol.translate);
       A.rotate(sol.rotation);
@@ -66,42 +54,28 @@ std::vector<SceneInput> scene_inputs(const SceneSpec& s) {
 std::unique_ptr<SceneState> build_scene(const Config& cfg, const Cell& cell) {
   auto st = std::make_unique<SceneState>();
   const SceneSpec& spec = cfg.scene(cell.get("scene"));
-  const Border border = cell.get("border") == "26" ? Border::TwentySix : Border::Six;
-  Stopwatch sv;
-  Scene scene;
+  LoadOptions o;
+  o.border = parse_border(cell.get("border"));
+  o.padding = cfg.padding;
+  if (cell.has("voxel_size"))
+    o.voxel_size = std::stod(cell.get("voxel_size"));
+  else if (cell.has("resolution"))
+    o.resolution = std::stoi(cell.get("resolution"));
+  o.components = parse_component_policy(cell.get("components"));
+  o.method = parse_voxelize_method(cell.get("method"));
+  o.mesh.allow_open = spec.allow_open;
+  o.mesh.allow_self_intersections = spec.allow_self_intersections;
   if (!spec.volume.empty()) {
-    scene = read_volume(spec.volume).scene;
-    if (scene.objects.empty())
-      throw InvalidInput(spec.volume.string() + ": the volume has no object voxel");
-    st->geometry.solid_of.assign(65536, -1);
+    st->loaded = load_scene(std::vector<std::string>{spec.volume.string()}, o);
   } else {
-    const auto inputs = scene_inputs(spec);
-    FitOptions fit;
-    fit.padding = cfg.padding;
-    if (cell.has("voxel_size"))
-      fit.voxel_size = std::stod(cell.get("voxel_size"));
-    else
-      fit.resolution = std::stoi(cell.get("resolution"));
-    const GridSpec g = fit_grid(bounds(inputs), fit);
-    SceneOptions so;
-    const std::string& comp = cell.get("components");
-    so.components = comp == "keep-largest" ? ComponentPolicy::KeepLargest
-                    : comp == "fail"       ? ComponentPolicy::Fail
-                                           : ComponentPolicy::KeepAll;
-    const std::string& method = cell.get("method");
-    so.method = method == "per-voxel"  ? VoxelizeMethod::PerVoxel
-                : method == "stabbing" ? VoxelizeMethod::Stabbing
-                                       : VoxelizeMethod::Fast;
-    auto v = voxelize_scene(inputs, g, so);
-    scene = std::move(v.scene);
-    st->geometry = SceneGeometry::from(inputs, v.report);
+    std::vector<SceneInput> inputs = scene_inputs(spec);
+    if (!o.resolution && !(o.voxel_size > 0)) o.resolution = 64;
+    st->loaded = load_scene(std::move(inputs), o);
   }
-  st->t_voxelize = sv.seconds();
-  Stopwatch sc;
-  st->scene = classify(std::move(scene), border);
-  st->points = surface_points(st->scene);
-  st->t_classify = sc.seconds();
-  for (Label l : st->scene.labels.data()) st->inside += l == Label::Inside;
+  for (const auto& s : st->loaded.stats()) {
+    if (s.stage == "voxelize") st->t_voxelize += s.seconds;
+    if (s.stage == "classify" || s.stage == "points") st->t_classify += s.seconds;
+  }
   return st;
 }
 
@@ -111,7 +85,7 @@ const NormalsEntry& normals_of(SceneState& st, const std::string& name) {
   NormalsEntry e;
   Stopwatch sw;
   NormalStats stats;
-  e.normals = estimate_normals(st.scene, st.points, NormalSpec::parse(name), &st.geometry, &stats);
+  e.normals = st.loaded.normals(NormalSpec::parse(name), &stats);
   e.fallbacks = stats.fallbacks;
   e.seconds = sw.seconds();
   return st.normals.emplace(name, std::move(e)).first->second;
@@ -128,10 +102,14 @@ Camera make_camera(const CameraSpec& cs, const GridSpec& spec) {
   return Camera::perspective(cs.vec, cs.look_at.value_or(centre), cs.up, cs.fov);
 }
 
-DepthImage depth_image(SceneState& st, const std::string& reference, const Camera& cam,
-                       const ImageFrame& frame) {
-  if (reference == "mesh") return render_depth_mesh(*st.mesh_ref, cam, frame);
-  return render_depth_cubes(st.scene.scene, cam, frame);
+const ExactReference& reference_of(const Config& cfg, SceneState& st,
+                                   const std::string& reference) {
+  const ReferenceKind kind = parse_reference(reference);
+  auto& slot = st.references[kind];
+  if (!slot)
+    slot = std::make_unique<ExactReference>(
+        st.loaded, kind, MeshReferenceOptions{.primitive_detail = cfg.mesh_detail});
+  return *slot;
 }
 
 ExactEntry& exact_of(const Config& cfg, SceneState& st, const std::string& label,
@@ -141,20 +119,12 @@ ExactEntry& exact_of(const Config& cfg, SceneState& st, const std::string& label
   if (it != st.exact.end()) return it->second;
   Stopwatch sw;
   ExactEntry e;
-  if (reference == "mesh") {
-    if (!st.mesh_ref) {
-      MeshReferenceOptions mo;
-      mo.primitive_detail = cfg.mesh_detail;
-      st.mesh_ref = std::make_unique<MeshReference>(st.geometry, mo);
-    }
-    e.flags = st.mesh_ref->exact_visible(st.scene, st.points, cam);
-  } else {
-    e.flags = cube_visible(st.scene, st.points, cam);
-  }
-  const ImageFrame frame = default_frame(st.scene.spec(), cam, cfg.metrics_pixels_per_voxel);
-  e.image = depth_image(st, reference, cam, frame);
+  const ExactReference& ref = reference_of(cfg, st, reference);
+  e.flags = ref.visible(cam);
+  const ImageFrame frame = default_frame(st.spec(), cam, cfg.metrics_pixels_per_voxel);
+  e.image = ref.depth(cam, frame);
   if (cfg.coverage_refine > 1) {
-    e.coverage = depth_image(st, reference, cam, frame.refined(cfg.coverage_refine));
+    e.coverage = ref.depth(cam, frame.refined(cfg.coverage_refine));
     e.has_coverage = true;
   }
   e.seconds = sw.seconds();

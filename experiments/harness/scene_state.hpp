@@ -15,10 +15,9 @@
 
 #include "config.hpp"
 #include "vox/camera/camera.hpp"
-#include "vox/exact/exact.hpp"
 #include "vox/render/render.hpp"
-#include "vox/surface/surface.hpp"
-#include "vox/voxelize/voxelize.hpp"
+#include "vox/scene/load.hpp"
+#include "vox/scene/reference.hpp"
 
 namespace vox::harness {
 
@@ -38,24 +37,25 @@ struct ExactEntry {
   std::optional<DepthImage> render_image;  ///< at the image frame (images.exact / errors)
 };
 
-/// Everything that depends on (scene, grid, voxelizer, border).
+/// Everything that depends on (scene, grid, voxelizer, border): the scene as the scene layer
+/// loaded it (packed unless a stage needs the dense form), normals and references cached.
 struct SceneState {
   std::string key;  ///< scene_key of the cells it serves
-  ClassifiedScene scene;
-  SceneGeometry geometry;
-  SurfacePoints points;
-  std::size_t inside = 0;
+  LoadedScene loaded;
   double t_voxelize = 0, t_classify = 0;
   std::map<std::string, NormalsEntry> normals;
-  std::unique_ptr<MeshReference> mesh_ref;
+  std::map<ReferenceKind, std::unique_ptr<ExactReference>> references;
   std::map<std::string, ExactEntry> exact;  ///< by camera label + reference
+  const SurfacePoints& points() const { return loaded.points(); }
+  const GridSpec& spec() const { return loaded.spec(); }
 };
 
 /// The axes a SceneState depends on, as one string: cells with the same key share a state.
 std::string scene_key(const Cell& cell);
 
-/// Voxelize (or read) and classify the cell's scene. \throws InvalidInput for a refused mesh
-/// (open, unless allow_open) or an empty volume.
+/// Load the cell's scene through the scene layer (load_scene). \throws InvalidInput for a
+/// refused mesh (the scene layer's policy: allow_open / allow_self_intersections in the
+/// scene), an empty volume or a grid above the memory estimate.
 std::unique_ptr<SceneState> build_scene(const Config& config, const Cell& cell);
 
 /// The normals of estimator `name` (NormalSpec syntax), computed once per state.
@@ -64,9 +64,9 @@ const NormalsEntry& normals_of(SceneState& state, const std::string& name);
 /// The camera of a camera value on the scene's grid.
 Camera make_camera(const CameraSpec& camera, const GridSpec& grid);
 
-/// Depth image of reference "mesh" or "cubes" at `frame`.
-DepthImage depth_image(SceneState& state, const std::string& reference, const Camera& camera,
-                       const ImageFrame& frame);
+/// The exact reference "mesh" or "cubes", built once per state.
+const ExactReference& reference_of(const Config& config, SceneState& state,
+                                   const std::string& reference);
 
 /// The exact reference "mesh" or "cubes" for camera value `label`, computed once per state.
 ExactEntry& exact_of(const Config& config, SceneState& state, const std::string& label,

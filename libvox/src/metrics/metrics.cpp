@@ -15,6 +15,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <nlohmann/json.hpp>
 
 #include "vox/core/error.hpp"
 
@@ -129,20 +130,36 @@ std::string num(std::size_t v) {
   return std::to_string(v);
 }
 
-/// Flat (name, value) list in output order: metric_fields(), then per-object confusion.
-/// JSON nesting follows the dots in the names.
-std::vector<std::pair<std::string, std::string>> entries(const Metrics& m) {
-  std::vector<std::pair<std::string, std::string>> e;
-  for (const MetricField& f : metric_fields()) e.emplace_back(f.name, f.format(m));
+/// One output value: a count (integer) or another number.
+struct Entry {
+  std::string name;  ///< dotted: JSON nesting follows the dots
+  double value = 0;
+  bool integer = false;
+  /// As to_lines writes it (MetricField::format): a count in decimal, other numbers as the
+  /// shortest round-trip form, non-finite as null.
+  std::string text() const {
+    return integer && value >= 0 ? num(static_cast<std::size_t>(value)) : num(value);
+  }
+  /// The same value for to_json.
+  nlohmann::ordered_json json() const {
+    if (!std::isfinite(value)) return nullptr;
+    if (integer && value >= 0) return static_cast<std::uint64_t>(value);
+    return value;
+  }
+};
+
+/// Flat list in output order: metric_fields(), then per-object confusion.
+std::vector<Entry> entries(const Metrics& m) {
+  std::vector<Entry> e;
+  for (const MetricField& f : metric_fields()) e.push_back({f.name, f.value(m), f.integer});
   for (std::size_t i = 0; i < m.confusion.objects.size(); ++i) {
     const std::string pre = "objects." + std::to_string(m.confusion.objects[i]) + ".";
     const Confusion& c = m.confusion.per_object[i];
-    e.emplace_back(pre + "tp", num(c.tp));
-    e.emplace_back(pre + "fp", num(c.fp));
-    e.emplace_back(pre + "fn", num(c.fn));
-    e.emplace_back(pre + "tn", num(c.tn));
-    e.emplace_back(pre + "precision", num(c.precision()));
-    e.emplace_back(pre + "recall", num(c.recall()));
+    const std::pair<const char*, std::size_t> counts[] = {
+        {"tp", c.tp}, {"fp", c.fp}, {"fn", c.fn}, {"tn", c.tn}};
+    for (const auto& [k, v] : counts) e.push_back({pre + k, static_cast<double>(v), true});
+    e.push_back({pre + "precision", c.precision(), false});
+    e.push_back({pre + "recall", c.recall(), false});
   }
   return e;
 }
@@ -228,8 +245,7 @@ ConfusionTable confusion(const SurfacePoints& points, const std::vector<PointVis
   return t;
 }
 
-std::vector<IntrusionKind> classify_intrusions(const ClassifiedScene& scene,
-                                               const SurfacePoints& points,
+std::vector<IntrusionKind> classify_intrusions(const GridSpec& spec, const SurfacePoints& points,
                                                const std::vector<PointVisibility>& discrete,
                                                const ExactSolids& solids, const Camera& camera,
                                                const MetricsOptions& options) {
@@ -239,7 +255,6 @@ std::vector<IntrusionKind> classify_intrusions(const ClassifiedScene& scene,
     throw InvalidInput("metrics: " + std::to_string(n) + " points, " +
                        std::to_string(points.objects.size()) + " object ids and " +
                        std::to_string(discrete.size()) + " discrete results");
-  const GridSpec& spec = scene.spec();
   const double h = spec.h;
   for (std::size_t i = 0; i < n; ++i)
     if (discrete[i].state == PointState::Visible && solids.solid_of(points.objects[i]) < 0)
@@ -298,8 +313,7 @@ std::vector<IntrusionKind> classify_intrusions(const ClassifiedScene& scene,
 }
 
 std::string MetricField::format(const Metrics& m) const {
-  const double v = value(m);
-  return integer && v >= 0 ? num(static_cast<std::size_t>(v)) : num(v);
+  return Entry{name, value(m), integer}.text();
 }
 
 std::string MetricField::column() const {
@@ -394,7 +408,7 @@ const std::vector<MetricField>& metric_fields() {
   return fields;
 }
 
-Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& points,
+Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
                         const std::vector<PointVisibility>& discrete,
                         const std::vector<std::uint8_t>& exact, const DepthImage& image,
                         const ExactSolids& solids, const Camera& camera,
@@ -414,12 +428,11 @@ Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& point
   m.confusion = confusion(points, discrete, exact);
   const ImageFrame& frame = image.frame;
   m.pixel = frame.pixel;
-  m.tau_depth = options.tau_depth_voxels * scene.spec().h;
+  m.tau_depth = options.tau_depth_voxels * spec.h;
 
   // Projections of all points, in pixel coordinates of the main frame.
   const std::size_t n = points.size();
   std::vector<Vec3> proj(n);
-  const GridSpec& spec = scene.spec();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i)
@@ -483,8 +496,7 @@ Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& point
   for (auto& [id, pts] : vis_px_by) by.emplace(id, Buckets(std::move(pts)));
 
   // Intrusions: one exact ray per visible point.
-  for (const IntrusionKind k :
-       classify_intrusions(scene, points, discrete, solids, camera, options))
+  for (const IntrusionKind k : classify_intrusions(spec, points, discrete, solids, camera, options))
     switch (k) {
       case IntrusionKind::CrossObject:
         ++m.intrusions_cross_object;
@@ -531,38 +543,20 @@ Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& point
 
 std::string Metrics::to_lines() const {
   std::string s;
-  for (const auto& [name, value] : entries(*this)) s += name + " " + value + "\n";
+  for (const Entry& e : entries(*this)) s += e.name + " " + e.text() + "\n";
   return s;
 }
 
 std::string Metrics::to_json() const {
-  // Nest by the dots of the names; entries sharing a prefix are consecutive.
-  std::string s = "{";
-  std::vector<std::string> open;  // current object path
-  bool first = true;
-  for (const auto& [name, value] : entries(*this)) {
-    std::vector<std::string> parts;
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const Entry& e : entries(*this)) {
+    nlohmann::ordered_json* at = &j;  // nested at the dots
     std::size_t b = 0;
-    for (std::size_t e; (e = name.find('.', b)) != std::string::npos; b = e + 1)
-      parts.push_back(name.substr(b, e - b));
-    const std::string leaf = name.substr(b);
-    std::size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    while (open.size() > common) {
-      s += "}";
-      open.pop_back();
-      first = false;
-    }
-    for (std::size_t i = common; i < parts.size(); ++i) {
-      s += (first ? "\"" : ",\"") + parts[i] + "\":{";
-      open.push_back(parts[i]);
-      first = true;
-    }
-    s += (first ? "\"" : ",\"") + leaf + "\":" + value;
-    first = false;
+    for (std::size_t d; (d = e.name.find('.', b)) != std::string::npos; b = d + 1)
+      at = &(*at)[e.name.substr(b, d - b)];
+    (*at)[e.name.substr(b)] = e.json();
   }
-  while (!open.empty()) s += "}", open.pop_back();
-  return s + "}";
+  return j.dump();
 }
 
 }  // namespace vox

@@ -117,11 +117,19 @@ enum class IntrusionKind : std::uint8_t {
 /// test is dropped.
 /// \throws InvalidInput on size mismatches, bad tolerances or a visible point whose object
 /// has no solid.
-std::vector<IntrusionKind> classify_intrusions(const ClassifiedScene& scene,
-                                               const SurfacePoints& points,
+/// `spec`: the grid of `points` (only its geometry is read).
+std::vector<IntrusionKind> classify_intrusions(const GridSpec& spec, const SurfacePoints& points,
                                                const std::vector<PointVisibility>& discrete,
                                                const ExactSolids& solids, const Camera& camera,
                                                const MetricsOptions& options = {});
+inline std::vector<IntrusionKind> classify_intrusions(const ClassifiedScene& scene,
+                                                      const SurfacePoints& points,
+                                                      const std::vector<PointVisibility>& discrete,
+                                                      const ExactSolids& solids,
+                                                      const Camera& camera,
+                                                      const MetricsOptions& options = {}) {
+  return classify_intrusions(scene.spec(), points, discrete, solids, camera, options);
+}
 
 /// All metrics of one cell. Definitions (p = voxel centre, (u, v, depth) = project(p),
 /// "visible" = discrete state Visible, pixel of p = the frame pixel containing (u, v)):
@@ -201,11 +209,21 @@ const std::vector<MetricField>& metric_fields();
 /// (u, v) window. Linear in points and pixels (2D buckets for nearest-neighbour queries) plus
 /// one exact ray per visible point.
 /// \throws InvalidInput on size mismatches or bad tolerances.
-Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& points,
+/// `spec`: the grid of `points` (only its geometry is read).
+Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
                         const std::vector<PointVisibility>& discrete,
                         const std::vector<std::uint8_t>& exact, const DepthImage& image,
                         const ExactSolids& solids, const Camera& camera,
                         const MetricsOptions& options = {},
                         const DepthImage* coverage_image = nullptr);
+inline Metrics compute_metrics(const ClassifiedScene& scene, const SurfacePoints& points,
+                               const std::vector<PointVisibility>& discrete,
+                               const std::vector<std::uint8_t>& exact, const DepthImage& image,
+                               const ExactSolids& solids, const Camera& camera,
+                               const MetricsOptions& options = {},
+                               const DepthImage* coverage_image = nullptr) {
+  return compute_metrics(scene.spec(), points, discrete, exact, image, solids, camera, options,
+                         coverage_image);
+}
 
 }  // namespace vox
