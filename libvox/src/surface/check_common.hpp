@@ -10,6 +10,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -123,13 +124,6 @@ void tunnels26_words(int nx, int ny, int nz, Coord base, Word&& word_of,
                      std::vector<std::size_t>& slice_failed,
                      std::vector<std::vector<Coord>>& slice_examples, std::size_t max_examples) {
   const int W = (nx + 63) / 64;
-  // Word w of row (j + o.j, k + o.k) seen from a's positions shifted by o.i ∈ {−1, 0, 1}.
-  auto word = [&](int j, int k, Coord o, int w) -> std::uint64_t {
-    const int jj = j + o.j, kk = k + o.k;
-    if (o.i == 0) return word_of(jj, kk, w);
-    if (o.i > 0) return (word_of(jj, kk, w) >> 1) | (w + 1 < W ? word_of(jj, kk, w + 1) << 63 : 0);
-    return (word_of(jj, kk, w) << 1) | (w > 0 ? word_of(jj, kk, w - 1) >> 63 : 0);
-  };
   const std::uint64_t last_mask = nx % 64 ? (std::uint64_t{1} << (nx % 64)) - 1 : ~std::uint64_t{0};
   auto valid = [&](int w, int dx) {  // a's positions in the box whose x + dx is in the box too
     std::uint64_t m = w + 1 == W ? last_mask : ~std::uint64_t{0};
@@ -142,16 +136,62 @@ void tunnels26_words(int nx, int ny, int nz, Coord base, Word&& word_of,
     std::size_t tested = 0, failed = 0;
     std::vector<Coord>& examples = slice_examples[static_cast<std::size_t>(k)];
     std::uint64_t tunnel[26];
-    for (int j = 0; j < ny; ++j)
+    // The rows (j + dj, k + dk), dj ∈ {−1, 0, 1}, dk ∈ {0, 1}, that the pairs of row j touch,
+    // each seen from a's positions shifted by di ∈ {−1, 0, 1} (zero outside the box), and per
+    // word the X of all six rows.
+    std::vector<std::uint64_t> rows(static_cast<std::size_t>(18 * W)), near(W);
+    auto word = [&](Coord o, int w) {
+      return rows[static_cast<std::size_t>((((o.j + 1) + 3 * o.k) * 3 + (o.i + 1)) * W + w)];
+    };
+    bool in_range[26];
+    for (int j = 0; j < ny; ++j) {
+      for (int n = 0; n < nd; ++n)
+        in_range[n] = j + forward[n].j >= 0 && j + forward[n].j < ny && k + forward[n].k < nz;
+      std::fill(near.begin(), near.end(), 0);
+      bool any_x = false;
+      for (int q = 0; q < 6; ++q) {
+        const int jj = j + q % 3 - 1, kk = k + q / 3;
+        std::uint64_t* r = rows.data() + static_cast<std::size_t>(q * 3 * W);
+        if (jj < 0 || jj >= ny || kk >= nz) {
+          std::fill(r, r + 3 * W, 0);
+          continue;
+        }
+        for (int w = 0; w < W; ++w) {
+          r[W + w] = word_of(jj, kk, w);
+          near[w] |= r[W + w];
+          any_x = any_x || r[W + w];
+        }
+      }
+      if (!any_x) {  // no X around the row: every pair with a in it is examined, none tunnels
+        for (int n = 0; n < nd; ++n)
+          if (in_range[n]) tested += static_cast<std::size_t>(nx - std::abs(forward[n].i));
+        continue;
+      }
+      for (int q = 0; q < 6; ++q) {
+        std::uint64_t* r = rows.data() + static_cast<std::size_t>(q * 3 * W);
+        for (int w = 0; w < W; ++w) {
+          const std::uint64_t x = r[W + w];
+          r[w] = (x << 1) | (w > 0 ? r[W + w - 1] >> 63 : 0);              // di = −1
+          r[2 * W + w] = (x >> 1) | (w + 1 < W ? r[W + w + 1] << 63 : 0);  // di = +1
+        }
+      }
       for (int w = 0; w < W; ++w) {
-        const std::uint64_t A = ~word(j, k, {0, 0, 0}, w) & valid(w, 0);
+        const std::uint64_t A = ~word({0, 0, 0}, w) & valid(w, 0);
         if (!A) continue;
+        // No X in the words w − 1 .. w + 1 of rows (j − 1 .. j + 1, k .. k + 1): every pair of
+        // the word is examined and none is a tunnel (most of the box away from X).
+        if (!(near[w] | (w > 0 ? near[w - 1] : 0) | (w + 1 < W ? near[w + 1] : 0))) {
+          for (int n = 0; n < nd; ++n)
+            if (in_range[n])
+              tested += static_cast<std::size_t>(std::popcount(A & valid(w, forward[n].i)));
+          continue;
+        }
         std::uint64_t any = 0;
         for (int n = 0; n < nd; ++n) {
           const Coord d = forward[n];
           tunnel[n] = 0;
-          if (j + d.j < 0 || j + d.j >= ny || k + d.k >= nz) continue;
-          const std::uint64_t pairs = A & ~word(j, k, d, w) & valid(w, d.i);
+          if (!in_range[n]) continue;
+          const std::uint64_t pairs = A & ~word(d, w) & valid(w, d.i);
           tested += static_cast<std::size_t>(std::popcount(pairs));
           if (!pairs) continue;
           // u_ax = a + d_ax e_ax and w_ax = b − d_ax e_ax for the axes where d is nonzero.
@@ -161,8 +201,8 @@ void tunnels26_words(int nx, int ny, int nz, Coord base, Word&& word_of,
             if (d[ax] == 0) continue;
             Coord e{0, 0, 0};
             e[ax] = d[ax];
-            u[axes] = word(j, k, e, w);
-            wt[axes] = word(j, k, d - e, w);
+            u[axes] = word(e, w);
+            wt[axes] = word(d - e, w);
             ++axes;
           }
           std::uint64_t t;
@@ -182,6 +222,7 @@ void tunnels26_words(int nx, int ny, int nz, Coord base, Word&& word_of,
             if (tunnel[n] >> bit & 1) examples.push_back(Coord{64 * w + bit, j, k} + base);
         }
       }
+    }
     slice_tested[static_cast<std::size_t>(k)] = tested;
     slice_failed[static_cast<std::size_t>(k)] = failed;
   });

@@ -501,6 +501,7 @@ std::vector<std::uint64_t> run_edges(const Planes& P, const BoxRuns& SR,
   std::vector<std::vector<std::uint64_t>> slices(static_cast<std::size_t>(P.nz));
   tbb::parallel_for(1, P.nz - 1, [&](int k) {
     std::vector<std::uint64_t>& out = slices[static_cast<std::size_t>(k)];
+    std::uint64_t recent[2] = {UINT64_MAX, UINT64_MAX};  // never an edge (K, m < 2^32 - 1)
     for (int j = 1; j + 1 < P.ny; ++j) {
       const std::size_t r = static_cast<std::size_t>(j) + static_cast<std::size_t>(P.ny) * k;
       if (SR.row_start[r] == SR.row_start[r + 1]) continue;
@@ -515,9 +516,17 @@ std::vector<std::uint64_t> run_edges(const Planes& P, const BoxRuns& SR,
           const std::size_t ae = SR.row_start[r + 1], be = NS.row_start[r2 + 1];
           while (a < ae && b < be) {
             const RowRun &x = SR.runs[a], &y = NS.runs[b];
-            if (x.i0 < y.i1 + slack && y.i0 < x.i1 + slack)
-              out.push_back(static_cast<std::uint64_t>(static_cast<std::uint32_t>(scomp[a])) << 32 |
-                            static_cast<std::uint32_t>(lcomp[b]));
+            if (x.i0 < y.i1 + slack && y.i0 < x.i1 + slack) {
+              const std::uint64_t e =
+                  static_cast<std::uint64_t>(static_cast<std::uint32_t>(scomp[a])) << 32 |
+                  static_cast<std::uint32_t>(lcomp[b]);
+              // Neighbouring runs mostly repeat the last edges: skip those before sorting.
+              if (e != recent[0] && e != recent[1]) {
+                out.push_back(e);
+                recent[1] = recent[0];
+                recent[0] = e;
+              }
+            }
             if (x.i1 < y.i1)
               ++a;
             else
