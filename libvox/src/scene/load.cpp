@@ -8,14 +8,15 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <type_traits>
 
 #include "vox/core/error.hpp"
+#include "vox/core/stopwatch.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
@@ -25,16 +26,6 @@ namespace vox {
 namespace fs = std::filesystem;
 
 namespace {
-
-class Stopwatch {
- public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
-};
 
 std::string lower_ext(const fs::path& p) {
   std::string e = p.extension().string();
@@ -411,21 +402,21 @@ LoadedScene load_scene(std::vector<SceneInput> inputs, const LoadOptions& option
   SceneOptions so;
   so.components = options.components;
   so.method = options.method;
-  if (storage == Storage::Packed) {
-    auto v = voxelize_scene<PackedScene>(inputs, s.spec, so);
+  // Voxelize into the chosen storage, then classify and list the points there.
+  const auto voxelize = [&]<class S>(S*) {
+    auto v = voxelize_scene<S>(inputs, s.spec, so);
     s.report = std::move(v.report);
-    PackedScene packed = std::move(v.scene);
     s.record("voxelize", sv.seconds());
     s.geometry = SceneGeometry::from(inputs, s.report);
-    finish_packed(s, std::move(packed));
-  } else {
-    auto v = voxelize_scene<Scene>(inputs, s.spec, so);
-    s.report = std::move(v.report);
-    Scene scene = std::move(v.scene);
-    s.record("voxelize", sv.seconds());
-    s.geometry = SceneGeometry::from(inputs, s.report);
-    finish_dense(s, std::move(scene));
-  }
+    if constexpr (std::is_same_v<S, PackedScene>)
+      finish_packed(s, std::move(v.scene));
+    else
+      finish_dense(s, std::move(v.scene));
+  };
+  if (storage == Storage::Packed)
+    voxelize(static_cast<PackedScene*>(nullptr));
+  else
+    voxelize(static_cast<Scene*>(nullptr));
   for (const auto& in : inputs) {
     if (!s.description.empty()) s.description += ' ';
     s.description += in.name;
