@@ -52,6 +52,7 @@ find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # header-only; every JSON reader and writer
 
 function(vox_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)

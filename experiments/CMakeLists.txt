@@ -1,9 +1,10 @@
 # The `vox` command-line program, the experiment harness and the benchmarks.
 
 # --- experiment harness (config schema, sweeps, runner, merge): a library the tests link ----
-# Library versions known at configure time, recorded in every meta.json.
-set(VOX_VERSIONS_JSON "{")
-foreach(pkg libvox CGAL Eigen3 TBB yaml-cpp CLI11 PNG ZLIB)
+# Library versions known at configure time, recorded in every meta.json (sweep_dir.cpp writes
+# them with nlohmann::json): {"name", "version"} pairs as a C++ initializer list.
+set(VOX_VERSIONS "")
+foreach(pkg libvox CGAL Eigen3 TBB yaml-cpp CLI11 nlohmann_json PNG ZLIB)
   if(pkg STREQUAL "libvox")
     set(ver "${PROJECT_VERSION}")
   elseif(DEFINED ${pkg}_VERSION)
@@ -13,11 +14,11 @@ foreach(pkg libvox CGAL Eigen3 TBB yaml-cpp CLI11 PNG ZLIB)
   else()
     set(ver "unknown")
   endif()
-  string(APPEND VOX_VERSIONS_JSON "\\\"${pkg}\\\": \\\"${ver}\\\", ")
+  string(APPEND VOX_VERSIONS "{\"${pkg}\", \"${ver}\"}, ")
 endforeach()
-string(APPEND VOX_VERSIONS_JSON
-  "\\\"compiler\\\": \\\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\\\", "
-  "\\\"build_type\\\": \\\"${CMAKE_BUILD_TYPE}\\\"}")
+string(APPEND VOX_VERSIONS
+  "{\"compiler\", \"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\"}, "
+  "{\"build_type\", \"${CMAKE_BUILD_TYPE}\"}")
 configure_file(harness/build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/harness/build_info.hpp @ONLY)
 
 # The canonical configs are embedded in the program (`vox run` works from any folder); editing
@@ -38,7 +39,7 @@ add_library(vox_harness STATIC ${VOX_HARNESS_SOURCES}
 target_include_directories(vox_harness
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/harness)
-target_link_libraries(vox_harness PUBLIC vox::vox PRIVATE yaml-cpp)
+target_link_libraries(vox_harness PUBLIC vox::vox PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 vox_warnings(vox_harness)
 
 # --- the conjecture study (shape families, classes, shrinker, sweep): docs/conjecture.md ----
@@ -46,7 +47,8 @@ file(GLOB VOX_CONJECTURE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/c
 add_library(vox_conjecture STATIC ${VOX_CONJECTURE_SOURCES})
 target_include_directories(vox_conjecture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(vox_conjecture PUBLIC VOX_CONJECTURE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(vox_conjecture PUBLIC vox::vox vox_harness PRIVATE yaml-cpp)
+target_link_libraries(vox_conjecture PUBLIC vox::vox vox_harness
+                      PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 vox_warnings(vox_conjecture)
 
 # --- the program ----------------------------------------------------------------------------
@@ -57,7 +59,8 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/page.html VOX_VIEW_PAGE)
 configure_file(viewer/page_template.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer/page_template.cpp @ONLY)
 add_executable(vox ${VOX_CLI_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/viewer/page_template.cpp)
 target_include_directories(vox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vox PRIVATE vox::vox vox_harness vox_conjecture CLI11::CLI11 yaml-cpp)
+target_link_libraries(vox PRIVATE vox::vox vox_harness vox_conjecture CLI11::CLI11 yaml-cpp
+                      nlohmann_json::nlohmann_json)
 vox_warnings(vox)
 
 if(VOX_BUILD_BENCH)

@@ -8,7 +8,9 @@ target_include_directories(libvox
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(libvox
   PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE CGAL::CGAL ZLIB::ZLIB PNG::PNG)
+  PRIVATE CGAL::CGAL ZLIB::ZLIB PNG::PNG
+  # Header-only and used only in src/ (raw sidecar, metrics JSON): not part of the export.
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_definitions(libvox PUBLIC _USE_MATH_DEFINES)
 # CGAL headers are noisy; they are only ever included from src/.
 target_compile_definitions(libvox PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)

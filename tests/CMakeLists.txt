@@ -8,7 +8,8 @@ foreach(dir ${VOX_TEST_DIRS})
     if(srcs)
       add_executable(test_${dir} ${srcs})
       target_include_directories(test_${dir} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libvox/src)
-      target_link_libraries(test_${dir} PRIVATE vox::vox GTest::gtest GTest::gtest_main)
+      target_link_libraries(test_${dir} PRIVATE vox::vox GTest::gtest GTest::gtest_main
+                            nlohmann_json::nlohmann_json)  # tests parse JSON outputs
       target_compile_definitions(test_${dir} PRIVATE
         VOX_SHARED_MESHES="${VOX_SHARED_MESHES}"
         VOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -2,10 +2,11 @@
 // `vox compare` (metrics of the discrete decision against an exact reference) and
 // `vox render` (PNG images in the style of the paper's Fig. 6 and 7).
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "common.hpp"
 #include "visible.hpp"
@@ -110,15 +111,16 @@ Runner add_compare(CLI::App& app) {
     std::printf("reference %s (%.3f s)\n%s", ref->reference.c_str(), sw.seconds(),
                 m.to_lines().c_str());
     if (!json->empty()) {
-      std::ostringstream js;
-      js << "{\"scene\":" << json_str(ls.description())
-         << ",\"camera\":" << json_str(r.camera->option_syntax())
-         << ",\"criterion\":" << json_str(r.criterion.name())
-         << ",\"rays\":" << json_str(to_string(r.rays))
-         << ",\"normals\":" << json_str(r.normal_spec.name())
-         << ",\"reference\":" << json_str(ref->reference) << ",\"metrics\":" << m.to_json()
-         << "}\n";
-      write_file_atomic(*json, js.str());
+      nlohmann::ordered_json js;
+      js["scene"] = ls.description();
+      js["camera"] = r.camera->option_syntax();
+      js["criterion"] = r.criterion.name();
+      js["rays"] = to_string(r.rays);
+      js["normals"] = r.normal_spec.name();
+      js["reference"] = ref->reference;
+      js["metrics"] = nlohmann::ordered_json::parse(m.to_json());
+      write_file_atomic(*json,
+                        js.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       std::printf("wrote %s\n", json->c_str());
     }
     return 0;

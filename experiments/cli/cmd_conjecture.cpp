@@ -13,6 +13,7 @@
 
 #include "common.hpp"
 #include "conjecture/sweep.hpp"
+#include "shard_option.hpp"
 #include "visible.hpp"
 #include "vox/io/points.hpp"
 
@@ -25,24 +26,11 @@ void write_witness_view(const fs::path& dir, const fs::path& out);  // cmd_view.
 namespace {
 
 struct ConjArgs {
-  std::string config, out, shard;
+  std::string config, out;
+  harness::Shard shard;
   std::vector<std::string> merge;
   bool force = false, quiet = false;
 };
-
-void parse_shard_arg(const std::string& s, int& i, int& n) {
-  const auto slash = s.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument(s);
-    std::size_t a = 0, b = 0;
-    i = std::stoi(s.substr(0, slash), &a);
-    n = std::stoi(s.substr(slash + 1), &b);
-    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument(s);
-  } catch (const std::logic_error&) {
-    throw InvalidInput("--shard: expected I/N (e.g. 0/4), got '" + s + "'");
-  }
-  if (n < 1 || i < 0 || i >= n) throw InvalidInput("--shard: expected 0 <= I < N, got '" + s + "'");
-}
 
 fs::path find_config(const std::string& arg) {
   const std::string rel = "experiments/configs/conjecture/";
@@ -101,7 +89,7 @@ Runner add_conjecture(CLI::App& app) {
                   "experiments/configs/conjecture/ (default: canonical)");
   sub->add_option("--out", a->out,
                   "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/)");
-  sub->add_option("--shard", a->shard, "Run only the shapes with index % N == I");
+  add_shard_option(*sub, a->shard, "Run only the shapes with index % N == I");
   sub->add_option("--merge", a->merge,
                   "Join these shard folders into --out (default results/<name>/) instead of "
                   "running")
@@ -120,14 +108,11 @@ Runner add_conjecture(CLI::App& app) {
       std::printf("merged %zu shard folders -> %s\n", dirs.size(), out.string().c_str());
       return 0;
     }
-    int si = 0, sn = 1;
-    if (!a->shard.empty()) parse_shard_arg(a->shard, si, sn);
     conjecture::StudyOptions opt;
-    const std::string shard_dir =
-        sn > 1 ? "shard-" + std::to_string(si) + "-of-" + std::to_string(sn) : "";
-    opt.out = a->out.empty() ? fs::path("results") / cfg.name / shard_dir : fs::path(a->out);
-    opt.shard_index = si;
-    opt.shard_count = sn;
+    opt.out =
+        a->out.empty() ? fs::path("results") / cfg.name / a->shard.folder() : fs::path(a->out);
+    opt.shard_index = a->shard.index;
+    opt.shard_count = a->shard.count;
     opt.force = a->force;
     opt.progress = !a->quiet;
     opt.witness_hook = [cfg](const conjecture::WitnessFiles& w) { write_witness_rays(w, cfg); };

@@ -11,29 +11,17 @@
 #include "common.hpp"
 #include "config.hpp"
 #include "runner.hpp"
+#include "shard_option.hpp"
 
 namespace vox::cli {
 
 namespace {
 
 struct RunArgs {
-  std::string config, out, shard;
+  std::string config, out;
+  harness::Shard shard;
   bool force = false, no_plots = false, quiet = false;
 };
-
-void parse_shard(const std::string& s, int& i, int& n) {
-  const auto slash = s.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument(s);
-    std::size_t a = 0, b = 0;
-    i = std::stoi(s.substr(0, slash), &a);
-    n = std::stoi(s.substr(slash + 1), &b);
-    if (a != slash || b != s.size() - slash - 1) throw std::invalid_argument(s);
-  } catch (const std::logic_error&) {
-    throw InvalidInput("--shard: expected I/N (e.g. 0/4), got '" + s + "'");
-  }
-  if (n < 1 || i < 0 || i >= n) throw InvalidInput("--shard: expected 0 <= I < N, got '" + s + "'");
-}
 
 }  // namespace
 
@@ -48,13 +36,11 @@ Runner add_run(CLI::App& app) {
   sub->add_option("--out", a->out,
                   "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/; "
                   "without CONFIG: DIR/<name>/)");
-  sub->add_option("--shard", a->shard, "Run only the cells with index % N == I");
+  add_shard_option(*sub, a->shard, "Run only the cells with index % N == I");
   sub->add_flag("--force", a->force, "Recompute cells that are already finished");
   sub->add_flag("--no-plots", a->no_plots, "Do not run experiments/plot.py");
   sub->add_flag("--quiet", a->quiet, "No progress lines");
   return [=]() {
-    int si = 0, sn = 1;
-    if (!a->shard.empty()) parse_shard(a->shard, si, sn);
     std::vector<std::string> names;
     if (a->config.empty())
       names = {"paper-fig6", "paper-fig7", "normals"};
@@ -64,16 +50,15 @@ Runner add_run(CLI::App& app) {
     for (const auto& name : names) {
       const harness::Config cfg = harness::load_config(name);
       harness::RunOptions opt;
-      const std::string shard_dir =
-          sn > 1 ? "shard-" + std::to_string(si) + "-of-" + std::to_string(sn) : "";
+      const std::string shard_dir = a->shard.folder();
       if (a->out.empty())
         opt.out = std::filesystem::path("results") / cfg.name / shard_dir;
       else if (a->config.empty())
         opt.out = std::filesystem::path(a->out) / cfg.name / shard_dir;
       else
         opt.out = a->out;
-      opt.shard_index = si;
-      opt.shard_count = sn;
+      opt.shard_index = a->shard.index;
+      opt.shard_count = a->shard.count;
       opt.force = a->force;
       opt.plots = !a->no_plots;
       opt.progress = !a->quiet;

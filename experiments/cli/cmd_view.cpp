@@ -3,7 +3,7 @@
 // inlined) showing a scene's surface points by visibility state, a points PLY of `vox visible`,
 // or a conjecture witness with its 6- and 26-ray. Page and encoding: docs/viewer.md.
 
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,7 +58,7 @@ std::string base64(const void* data, std::size_t bytes) {
 
 template <class T>
 std::string b64(const std::vector<T>& v) {
-  return "\"" + base64(v.data(), v.size() * sizeof(T)) + "\"";
+  return base64(v.data(), v.size() * sizeof(T));
 }
 
 std::vector<std::uint16_t> coords_u16(const std::vector<Coord>& cs) {
@@ -76,18 +77,14 @@ std::vector<std::int16_t> coords_i16(const std::vector<PointVisibility>& vis) {
   return o;
 }
 
-std::string num(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.9g", x);
-  return b;
+using Json = nlohmann::ordered_json;
+
+Json vec_json(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
 }
 
-std::string vec_json(const Vec3& v) {
-  return "[" + num(v.x()) + "," + num(v.y()) + "," + num(v.z()) + "]";
-}
-
-std::string coord_json(Coord c) {
-  return "[" + std::to_string(c.i) + "," + std::to_string(c.j) + "," + std::to_string(c.k) + "]";
+Json coord_json(Coord c) {
+  return {c.i, c.j, c.k};
 }
 
 /// Everything the page needs, as the members of its JSON data object.
@@ -102,7 +99,7 @@ struct PageData {
   std::vector<Coord> inside;
   std::vector<ObjectId> inside_object;
   std::vector<std::pair<ObjectId, std::string>> objects;
-  std::string witness;  ///< JSON object member text, empty when not a witness
+  Json witness;  ///< the "witness" member, null when not a witness
 };
 
 std::string data_json(const PageData& d) {
@@ -123,44 +120,45 @@ std::string data_json(const PageData& d) {
       normal[3 * q + a] = static_cast<std::int8_t>(std::lround(std::clamp(c, -1.0, 1.0) * 127));
     }
   }
-  std::string j = "{\"version\":1";
-  j += ",\"title\":" + json_str(d.title);
-  j += ",\"description\":" + json_str(d.description);
-  j += ",\"dims\":[" + std::to_string(d.spec.dims[0]) + "," + std::to_string(d.spec.dims[1]) + "," +
-       std::to_string(d.spec.dims[2]) + "]";
-  j += ",\"origin\":" + vec_json(d.spec.origin) + ",\"h\":" + num(d.spec.h);
-  j += ",\"points_above\":" + std::to_string(kPointsAbove);
+  Json j;
+  j["version"] = 1;
+  j["title"] = d.title;
+  j["description"] = d.description;
+  j["dims"] = {d.spec.dims[0], d.spec.dims[1], d.spec.dims[2]};
+  j["origin"] = vec_json(d.spec.origin);
+  j["h"] = d.spec.h;
+  j["points_above"] = kPointsAbove;
   if (d.camera) {
     if (d.camera->is_perspective())
-      j += ",\"camera\":{\"kind\":\"persp\",\"eye\":" + vec_json(d.spec.index(d.camera->centre())) +
-           ",\"look\":" + vec_json(d.spec.index(d.camera->look_at())) + "}";
+      j["camera"] = {{"kind", "persp"},
+                     {"eye", vec_json(d.spec.index(d.camera->centre()))},
+                     {"look", vec_json(d.spec.index(d.camera->look_at()))}};
     else
-      j += ",\"camera\":{\"kind\":\"ortho\",\"dir\":" + vec_json(d.camera->forward()) + "}";
-    j += ",\"camera_option\":" + json_str(d.camera->option_syntax());
+      j["camera"] = {{"kind", "ortho"}, {"dir", vec_json(d.camera->forward())}};
+    j["camera_option"] = d.camera->option_syntax();
   }
-  j += ",\"objects\":[";
-  for (std::size_t o = 0; o < d.objects.size(); ++o)
-    j += std::string(o ? "," : "") + "{\"id\":" + std::to_string(d.objects[o].first) +
-         ",\"name\":" + json_str(d.objects[o].second) + "}";
-  j += "]";
-  j += ",\"n\":" + std::to_string(n);
-  j += ",\"ijk\":" + b64(coords_u16(d.points->points));
-  j += ",\"state\":" + b64(state);
-  j += ",\"object\":" + b64(object);
-  j += ",\"normal\":" + b64(normal);
-  j += ",\"blocker\":" + b64(coords_i16(*d.visibility));
-  j += ",\"steps\":" + b64(steps);
+  j["objects"] = Json::array();
+  for (const auto& [id, name] : d.objects) j["objects"].push_back({{"id", id}, {"name", name}});
+  j["n"] = n;
+  j["ijk"] = b64(coords_u16(d.points->points));
+  j["state"] = b64(state);
+  j["object"] = b64(object);
+  j["normal"] = b64(normal);
+  j["blocker"] = b64(coords_i16(*d.visibility));
+  j["steps"] = b64(steps);
   if (d.visibility6) {
     std::vector<std::uint8_t> s6(n);
     for (std::size_t q = 0; q < n; ++q)
       s6[q] = static_cast<std::uint8_t>((*d.visibility6)[q].state);
-    j += ",\"state6\":" + b64(s6) + ",\"blocker6\":" + b64(coords_i16(*d.visibility6));
+    j["state6"] = b64(s6);
+    j["blocker6"] = b64(coords_i16(*d.visibility6));
   }
-  if (!d.inside.empty())
-    j += ",\"inside\":" + b64(coords_u16(d.inside)) + ",\"inside_object\":" + b64(d.inside_object);
-  if (!d.witness.empty()) j += ",\"witness\":" + d.witness;
-  j += "}";
-  return j;
+  if (!d.inside.empty()) {
+    j["inside"] = b64(coords_u16(d.inside));
+    j["inside_object"] = b64(d.inside_object);
+  }
+  if (!d.witness.is_null()) j["witness"] = d.witness;
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string three_dir() {
@@ -269,26 +267,32 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   if (!fs::is_regular_file(wj) || !fs::is_regular_file(dir / "scene.vol"))
     throw InvalidInput(dir.string() +
                        ": not a witness folder (scene.vol and witness.json expected)");
-  YAML::Node w;
+  Json w;
   try {
-    w = YAML::LoadFile(wj.string());
-  } catch (const YAML::Exception& e) {
-    throw IoError(wj.string() + ": " + e.msg);
+    std::ifstream in(wj, std::ios::binary);
+    w = Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw IoError(wj.string() + ": not valid JSON (" + e.what() + ")");
   }
   std::string camera_opt, criterion, normals, id;
   Coord p{};
+  std::optional<int> border;
   try {
-    camera_opt = w["camera"].as<std::string>();
-    criterion = w["criterion"].as<std::string>();
-    normals = w["normals"].as<std::string>();
-    id = w["id"] ? w["id"].as<std::string>() : dir.filename().string();
-    for (int a = 0; a < 3; ++a) p[a] = w["point"][a].as<int>();
-  } catch (const YAML::Exception& e) {
-    throw IoError(wj.string() + ": missing or bad camera/criterion/normals/point (" + e.msg + ")");
+    camera_opt = w.at("camera").get<std::string>();
+    criterion = w.at("criterion").get<std::string>();
+    normals = w.at("normals").get<std::string>();
+    id = w.contains("id") ? w["id"].get<std::string>() : dir.filename().string();
+    const Json& point = w.at("point");
+    if (!point.is_array() || point.size() != 3) throw std::invalid_argument("point");
+    for (int a = 0; a < 3; ++a) p[a] = point[a].get<int>();
+    if (w.contains("border")) border = w["border"].get<int>();
+  } catch (const std::exception& e) {
+    throw IoError(wj.string() + ": missing or bad camera/criterion/normals/point/border (" +
+                  e.what() + ")");
   }
   SceneArgs sa;
   sa.sources = {(dir / "scene.vol").string()};
-  if (w["border"]) sa.border = w["border"].as<int>();
+  if (border) sa.border = *border;
   LoadedScene ls = load_scene(sa, false);
   ViewArgs v;
   const auto sp = camera_opt.find(' ');
@@ -305,15 +309,13 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   for (std::size_t q = 0; q < r26.points.size(); ++q)
     if (r26.points.points[q] == p) idx = q;
   if (idx == r26.points.size())
-    throw InvalidInput(wj.string() + ": the point " + coord_json(p) + " is not a surface point");
+    throw InvalidInput(wj.string() + ": the point " + coord_json(p).dump() +
+                       " is not a surface point");
   const GridSpec& spec = ls.spec();
   const ClassifiedScene& cs = ls.dense();
   const Coord b6 = r6.visibility[idx].blocker, b26 = r26.visibility[idx].blocker;
   const auto ray6 = conjecture::ray_until(spec, p, *r26.camera, RayModel::Six, b6);
   const auto ray26 = conjecture::ray_until(spec, p, *r26.camera, RayModel::TwentySix, b26);
-  std::ifstream in(wj, std::ios::binary);
-  std::stringstream raw;
-  raw << in.rdbuf();
   PageData d;
   d.title = "witness " + id;
   d.description = dir.filename().string() + ": " + std::to_string(r26.points.size()) +
@@ -330,10 +332,13 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
       d.inside_object.push_back(cs.scene.ids[c]);
     }
   d = objects_of(cs, std::move(d));
-  d.witness = "{\"point\":" + coord_json(p) + ",\"normal\":" + vec_json(r26.normals[idx]) +
-              ",\"blocker6\":" + coord_json(b6) + ",\"blocker26\":" + coord_json(b26) +
-              ",\"ray6\":" + b64(coords_u16(ray6)) + ",\"ray26\":" + b64(coords_u16(ray26)) +
-              ",\"json\":" + raw.str() + "}";
+  d.witness = {{"point", coord_json(p)},
+               {"normal", vec_json(r26.normals[idx])},
+               {"blocker6", coord_json(b6)},
+               {"blocker26", coord_json(b26)},
+               {"ray6", b64(coords_u16(ray6))},
+               {"ray26", b64(coords_u16(ray26))},
+               {"json", w}};
   write_page(out, d);
 }
 

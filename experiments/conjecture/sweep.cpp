@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sweep.hpp"
 
-#include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,8 @@
 #include <set>
 
 #include "../harness/run_info.hpp"
-#include "../harness/text_util.hpp"
+#include "../harness/text_util.hpp"  // Stopwatch
+#include "../harness/yaml_util.hpp"
 #include "vox/core/error.hpp"
 #include "vox/core/file.hpp"
 #include "vox/exact/exact.hpp"
@@ -24,51 +25,12 @@
 namespace vox::conjecture {
 
 namespace fs = std::filesystem;
-using cli::json_str;
 using cli::Stopwatch;
 using harness::Table;
 
 // --- config ---------------------------------------------------------------------------------
 
 namespace {
-
-struct Ctx {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
-                         const std::string& what) const {
-    const int line = n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-    throw InvalidInput(file + ":" + std::to_string(line) + ": " + key + ": " + what);
-  }
-  template <class T>
-  T get(const YAML::Node& n, const std::string& key) const {
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(n, key,
-           "bad value '" + (n.IsScalar() ? n.Scalar() : std::string("(not a scalar)")) + "'");
-    }
-  }
-  void keys(const YAML::Node& map, const std::string& where, std::set<std::string> allowed) const {
-    if (!map.IsMap()) fail(map, where, "expected a mapping");
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!allowed.count(k)) fail(kv.first, where.empty() ? k : where + "." + k, "unknown key");
-    }
-  }
-  std::vector<int> ints(const YAML::Node& n, const std::string& key, int lo, int hi) const {
-    if (!n.IsSequence() || n.size() == 0) fail(n, key, "expected a non-empty list of integers");
-    std::vector<int> v;
-    for (const auto& x : n) {
-      const int r = get<int>(x, key);
-      if (r < lo || r > hi)
-        fail(x, key,
-             std::to_string(r) + " outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                 "]");
-      v.push_back(r);
-    }
-    return v;
-  }
-};
 
 fs::path resolve(const std::string& p, const fs::path& base) {
   if (p.rfind("repo:", 0) == 0) return fs::path(VOX_CONJECTURE_SOURCE_DIR) / p.substr(5);
@@ -86,13 +48,8 @@ bool is_mesh_file(const fs::path& p) {
 
 StudyConfig parse_study_config(const std::string& text, const std::string& filename,
                                const fs::path& base_dir) {
-  const Ctx c{filename};
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InvalidInput(filename + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  const harness::yaml::Reader c(filename);
+  const YAML::Node root = harness::yaml::load(text, filename);
   if (!root.IsMap()) throw InvalidInput(filename + ": expected a YAML mapping");
   c.keys(root, "",
          {"kind", "name", "description", "seed", "resolutions", "views", "persp_distance",
@@ -100,36 +57,35 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
   StudyConfig cfg;
   cfg.source = filename;
   cfg.text = text;
-  if (!root["kind"] || c.get<std::string>(root["kind"], "kind") != "conjecture")
+  if (!root["kind"] || c.string(root["kind"], "kind") != "conjecture")
     c.fail(root["kind"] ? root["kind"] : root, "kind", "expected 'kind: conjecture'");
-  if (root["name"]) cfg.name = c.get<std::string>(root["name"], "name");
+  if (root["name"]) cfg.name = c.string(root["name"], "name");
   if (cfg.name.empty() || cfg.name.find('/') != std::string::npos)
     c.fail(root["name"], "name", "expected a non-empty name without '/'");
-  if (root["description"]) cfg.description = c.get<std::string>(root["description"], "description");
-  if (root["seed"]) cfg.seed = c.get<std::uint64_t>(root["seed"], "seed");
-  if (root["resolutions"]) cfg.resolutions = c.ints(root["resolutions"], "resolutions", 8, 128);
+  if (root["description"]) cfg.description = c.string(root["description"], "description");
+  if (root["seed"]) cfg.seed = c.count(root["seed"], "seed");
+  if (root["resolutions"]) cfg.resolutions = c.integers(root["resolutions"], "resolutions", 8, 128);
   if (const auto v = root["views"]) {
     c.keys(v, "views", {"ortho", "persp"});
-    if (v["ortho"]) cfg.ortho_views = c.get<int>(v["ortho"], "views.ortho");
-    if (v["persp"]) cfg.persp_views = c.get<int>(v["persp"], "views.persp");
+    if (v["ortho"]) cfg.ortho_views = c.integer(v["ortho"], "views.ortho");
+    if (v["persp"]) cfg.persp_views = c.integer(v["persp"], "views.persp");
     if (cfg.ortho_views < 0 || cfg.persp_views < 0 || cfg.ortho_views + cfg.persp_views < 1 ||
         cfg.ortho_views + cfg.persp_views > 1000)
       c.fail(v, "views", "expected 0..1000 views of each kind, at least one in all");
   }
   if (const auto d = root["persp_distance"]) {
     const auto v = d.IsSequence() && d.size() == 2
-                       ? std::vector<double>{c.get<double>(d[0], "persp_distance"),
-                                             c.get<double>(d[1], "persp_distance")}
+                       ? std::vector<double>{c.number(d[0], "persp_distance"),
+                                             c.number(d[1], "persp_distance")}
                        : std::vector<double>{};
     if (v.size() != 2 || !(v[0] >= 1.0) || !(v[1] >= v[0]) || !std::isfinite(v[1]))
       c.fail(d, "persp_distance", "expected [MIN, MAX] with 1 <= MIN <= MAX (world units)");
     cfg.persp_min = v[0], cfg.persp_max = v[1];
   }
   try {
-    if (root["normals"])
-      cfg.normals = NormalSpec::parse(c.get<std::string>(root["normals"], "normals"));
+    if (root["normals"]) cfg.normals = NormalSpec::parse(c.string(root["normals"], "normals"));
     if (root["criterion"])
-      cfg.criterion = Criterion::parse(c.get<std::string>(root["criterion"], "criterion"));
+      cfg.criterion = Criterion::parse(c.string(root["criterion"], "criterion"));
   } catch (const InvalidInput& e) {
     c.fail(root["normals"] ? root["normals"] : root["criterion"], "normals/criterion", e.what());
   }
@@ -139,30 +95,30 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
            "or cd");
   if (const auto b = root["budget"]) {
     c.keys(b, "budget", {"cases", "seconds"});
-    if (b["cases"]) cfg.budget_cases = c.get<std::size_t>(b["cases"], "budget.cases");
-    if (b["seconds"]) cfg.budget_seconds = c.get<double>(b["seconds"], "budget.seconds");
+    if (b["cases"]) cfg.budget_cases = c.count(b["cases"], "budget.cases");
+    if (b["seconds"]) cfg.budget_seconds = c.number(b["seconds"], "budget.seconds");
     if (!(cfg.budget_seconds >= 0)) c.fail(b["seconds"], "budget.seconds", "expected >= 0");
   }
   if (const auto m = root["mesh_reference"]) {
     c.keys(m, "mesh_reference", {"enabled", "detail"});
-    if (m["enabled"]) cfg.mesh_reference = c.get<bool>(m["enabled"], "mesh_reference.enabled");
-    if (m["detail"]) cfg.mesh_detail = c.get<int>(m["detail"], "mesh_reference.detail");
+    if (m["enabled"]) cfg.mesh_reference = c.boolean(m["enabled"], "mesh_reference.enabled");
+    if (m["detail"]) cfg.mesh_detail = c.integer(m["detail"], "mesh_reference.detail");
     if (cfg.mesh_detail < 1 || cfg.mesh_detail > 7)
       c.fail(m["detail"], "mesh_reference.detail", "expected 1..7");
   }
   if (const auto w = root["witnesses"]) {
     c.keys(w, "witnesses", {"per_kind", "shrink_seconds", "max_trials", "classes"});
-    if (w["max_trials"]) cfg.shrink_trials = c.get<int>(w["max_trials"], "witnesses.max_trials");
+    if (w["max_trials"]) cfg.shrink_trials = c.integer(w["max_trials"], "witnesses.max_trials");
     if (w["classes"]) {
-      const std::string v = c.get<std::string>(w["classes"], "witnesses.classes");
+      const std::string v = c.string(w["classes"], "witnesses.classes");
       if (v != "claimed" && v != "all")
         c.fail(w["classes"], "witnesses.classes",
                "expected 'claimed' (the hypotheses the paper claims) or 'all' (every hypothesis)");
       cfg.witnesses_all_classes = v == "all";
     }
-    if (w["per_kind"]) cfg.witnesses_per_kind = c.get<int>(w["per_kind"], "witnesses.per_kind");
+    if (w["per_kind"]) cfg.witnesses_per_kind = c.integer(w["per_kind"], "witnesses.per_kind");
     if (w["shrink_seconds"])
-      cfg.shrink_seconds = c.get<double>(w["shrink_seconds"], "witnesses.shrink_seconds");
+      cfg.shrink_seconds = c.number(w["shrink_seconds"], "witnesses.shrink_seconds");
     if (cfg.witnesses_per_kind < 0 || !(cfg.shrink_seconds >= 0) || cfg.shrink_trials < 1)
       c.fail(w, "witnesses", "expected per_kind >= 0, shrink_seconds >= 0, max_trials >= 1");
   }
@@ -181,14 +137,13 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
       v.push_back(t);
     };
     if (n.IsScalar()) {
-      add(n, c.get<double>(n, "thickness"));
+      add(n, c.number(n, "thickness"));
     } else if (n.IsSequence() && n.size() > 0) {
-      for (const auto& x : n) add(x, c.get<double>(x, "thickness"));
+      for (const auto& x : n) add(x, c.number(x, "thickness"));
     } else if (n.IsMap() && n["from"] && n["to"] && n["step"]) {
       c.keys(n, "thickness", {"from", "to", "step"});
-      const double from = c.get<double>(n["from"], "thickness"),
-                   to = c.get<double>(n["to"], "thickness"),
-                   step = c.get<double>(n["step"], "thickness");
+      const double from = c.number(n["from"], "thickness"), to = c.number(n["to"], "thickness"),
+                   step = c.number(n["step"], "thickness");
       if (!(step > 0) || !std::isfinite(step)) c.fail(n, "thickness", "step must be > 0");
       if (!(from <= to) || !std::isfinite(to)) c.fail(n, "thickness", "expected from <= to");
       if ((to - from) / step > 999 + 1e-9) c.fail(n, "thickness", "more than 1000 values");
@@ -210,8 +165,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
     for (const auto& x : n) {
       if (!x.IsSequence() || x.size() != 3)
         c.fail(x, "normals", "expected [x, y, z] for each normal (a list of lists)");
-      const Vec3 u(c.get<double>(x[0], "normals"), c.get<double>(x[1], "normals"),
-                   c.get<double>(x[2], "normals"));
+      const Vec3 u(c.number(x[0], "normals"), c.number(x[1], "normals"), c.number(x[2], "normals"));
       if (!u.allFinite() || u.norm() < 1e-9) c.fail(x, "normals", "zero or non-finite vector");
       v.push_back(u.normalized());
     }
@@ -224,14 +178,14 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
     FamilySpec fs_;
     if (!f["family"]) c.fail(f, "families", "every entry needs 'family'");
     try {
-      fs_.family = parse_family(c.get<std::string>(f["family"], "family"));
+      fs_.family = parse_family(c.string(f["family"], "family"));
     } catch (const InvalidInput& e) {
       c.fail(f["family"], "family", e.what());
     }
-    fs_.count = f["count"] ? c.get<int>(f["count"], "count") : 1;
+    fs_.count = f["count"] ? c.integer(f["count"], "count") : 1;
     if (fs_.count < 0 || fs_.count > 100000) c.fail(f["count"], "count", "expected 0..100000");
-    if (f["resolutions"]) fs_.resolutions = c.ints(f["resolutions"], "resolutions", 8, 128);
-    if (f["dilate6"]) fs_.dilate6 = c.get<bool>(f["dilate6"], "dilate6");
+    if (f["resolutions"]) fs_.resolutions = c.integers(f["resolutions"], "resolutions", 8, 128);
+    if (f["dilate6"]) fs_.dilate6 = c.boolean(f["dilate6"], "dilate6");
     const bool set_params =
         fs_.family == Family::Slab || fs_.family == Family::Shell || fs_.family == Family::Occluder;
     if (f["thickness"]) {
@@ -247,12 +201,12 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
     if (f["aligned"]) {
       if (fs_.family != Family::Occluder)
         c.fail(f["aligned"], "aligned", "only for the occluder family");
-      fs_.aligned = c.get<bool>(f["aligned"], "aligned");
+      fs_.aligned = c.boolean(f["aligned"], "aligned");
     }
     for (const char* k : {"occluder", "far"}) {
       if (!f[k]) continue;
       if (fs_.family != Family::Occluder) c.fail(f[k], k, "only for the occluder family");
-      const std::string v = c.get<std::string>(f[k], k);
+      const std::string v = c.string(f[k], k);
       try {
         if (k[0] == 'o')
           fs_.occluder = parse_occluder_kind(v);
@@ -266,7 +220,7 @@ StudyConfig parse_study_config(const std::string& text, const std::string& filen
       if (!f["files"] || !f["files"].IsSequence())
         c.fail(f, "files", "the mesh family needs a list 'files' (files or folders)");
       for (const auto& p : f["files"]) {
-        const fs::path path = resolve(c.get<std::string>(p, "files"), base_dir);
+        const fs::path path = resolve(c.string(p, "files"), base_dir);
         if (fs::is_directory(path)) {
           std::vector<fs::path> found;
           for (const auto& e : fs::directory_iterator(path))
@@ -438,8 +392,9 @@ struct ShapeRows {
   std::vector<std::vector<std::string>> cases, dis;
 };
 
-std::string coord_json(Coord c) {
-  return "[" + std::to_string(c.i) + ", " + std::to_string(c.j) + ", " + std::to_string(c.k) + "]";
+/// A voxel as witness.json writes it: [i, j, k].
+nlohmann::ordered_json coord_json(Coord c) {
+  return {c.i, c.j, c.k};
 }
 std::string coord_cell(Coord c) {
   return std::to_string(c.i) + " " + std::to_string(c.j) + " " + std::to_string(c.k);
@@ -474,54 +429,45 @@ std::vector<std::string> save_witness(const StudyConfig& cfg, const fs::path& ou
   if (disagreement(v6, v26, w.point) != w.kind)
     throw InvalidInput("witness " + id + ": the shrunk volume lost the disagreement");
   const Topology topo = topology(cs);
-  std::string checks;
-  for (const auto& [k, v] : check_list(topo))
-    checks += std::string(checks.empty() ? "" : ", ") + json_str(k) + ": " + v;
-  std::string hyps;
-  for (const auto& h : split_words(hypotheses_of(topo)))
-    hyps += std::string(hyps.empty() ? "" : ", ") + json_str(h);
-  std::string kept;
-  for (const auto& h : w.hypotheses) kept += std::string(kept.empty() ? "" : ", ") + json_str(h);
+  nlohmann::ordered_json checks = nlohmann::ordered_json::object();
+  for (const auto& [k, v] : check_list(topo)) checks[k] = std::stoull(v);
+  std::string kept;  // the witnesses.csv cell
+  for (const auto& h : w.hypotheses) kept += std::string(kept.empty() ? "" : " ") + h;
   const std::string camera = cam.option_syntax();
   const std::string nname = cfg.normals.name();
   const Vec3 pw = cs.spec().world(w.point);
-  char pws[128];
-  std::snprintf(pws, sizeof pws, "[%.17g, %.17g, %.17g]", pw.x(), pw.y(), pw.z());
   std::size_t voxels = 0;
   for (const auto& o : w.scene.objects) voxels += o.voxels;
-  std::string j = "{\n";
-  j += "  \"id\": " + json_str(id) + ",\n";
-  j += "  \"scene\": \"scene.vol\",\n";
-  j += "  \"camera\": " + json_str(camera) + ",\n";
-  j += "  \"criterion\": " + json_str(cfg.criterion.name()) + ",\n";
-  j += "  \"normals\": " + json_str(nname) + ",\n";
-  j += "  \"border\": 6,\n";
-  j += "  \"point\": " + coord_json(w.point) + ",\n";
-  j += "  \"point_world\": " + std::string(pws) + ",\n";
-  j += "  \"kind\": " + json_str(to_string(w.kind)) + ",\n";
-  j += "  \"state6\": " + json_str(vox::to_string(v6.state)) + ",\n";
-  j += "  \"blocker6\": " + coord_json(v6.blocker) + ",\n";
-  j += "  \"state26\": " + json_str(vox::to_string(v26.state)) + ",\n";
-  j += "  \"blocker26\": " + coord_json(v26.blocker) + ",\n";
-  j += "  \"kept_hypotheses\": [" + kept + "],\n";
-  j += "  \"hypotheses\": [" + hyps + "],\n";
-  j += "  \"checks\": {" + checks + "},\n";
-  j += "  \"objects\": " + std::to_string(w.scene.objects.size()) + ",\n";
-  j += "  \"voxels\": " + std::to_string(voxels) + ",\n";
-  j += "  \"shrink\": {\"voxels_before\": " + std::to_string(rep.voxels_before) +
-       ", \"trials\": " + std::to_string(rep.trials) +
-       ", \"minimal\": " + (rep.complete ? "true" : "false") + "},\n";
-  j += "  \"source\": {\"shape\": " + json_str(spec.id()) +
-       ", \"family\": " + json_str(to_string(spec.family)) +
-       ", \"seed\": " + std::to_string(cfg.seed) + ", \"view\": " + std::to_string(view) + "},\n";
-  j += "  \"recheck\": [" +
-       json_str("vox visible scene.vol " + camera + " --criterion " + cfg.criterion.name() +
-                " --rays 6 --normals " + nname + " -o rays6.ply") +
-       ", " +
-       json_str("vox visible scene.vol " + camera + " --criterion " + cfg.criterion.name() +
-                " --rays 26 --normals " + nname + " -o rays26.ply") +
-       "]\n}\n";
-  write_file_atomic(dir / "witness.json", j);
+  auto recheck = [&](const char* rays) {
+    return "vox visible scene.vol " + camera + " --criterion " + cfg.criterion.name() + " --rays " +
+           rays + " --normals " + nname + " -o rays" + rays + ".ply";
+  };
+  nlohmann::ordered_json j;
+  j["id"] = id;
+  j["scene"] = "scene.vol";
+  j["camera"] = camera;
+  j["criterion"] = cfg.criterion.name();
+  j["normals"] = nname;
+  j["border"] = 6;
+  j["point"] = coord_json(w.point);
+  j["point_world"] = {pw.x(), pw.y(), pw.z()};
+  j["kind"] = to_string(w.kind);
+  j["state6"] = vox::to_string(v6.state);
+  j["blocker6"] = coord_json(v6.blocker);
+  j["state26"] = vox::to_string(v26.state);
+  j["blocker26"] = coord_json(v26.blocker);
+  j["kept_hypotheses"] = w.hypotheses;
+  j["hypotheses"] = split_words(hypotheses_of(topo));
+  j["checks"] = checks;
+  j["objects"] = w.scene.objects.size();
+  j["voxels"] = voxels;
+  j["shrink"] = {
+      {"voxels_before", rep.voxels_before}, {"trials", rep.trials}, {"minimal", rep.complete}};
+  j["source"] = {
+      {"shape", spec.id()}, {"family", to_string(spec.family)}, {"seed", cfg.seed}, {"view", view}};
+  j["recheck"] = {recheck("6"), recheck("26")};
+  write_file_atomic(dir / "witness.json",
+                    j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   const auto r6 = ray_until(cs.spec(), w.point, cam, RayModel::Six, v6.blocker);
   const auto r26 = ray_until(cs.spec(), w.point, cam, RayModel::TwentySix, v26.blocker);
   write_ray_png(dir / "ray.png", cs, w.point, r6, r26,

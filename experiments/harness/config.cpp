@@ -18,6 +18,7 @@
 #include "vox/normals/normals.hpp"
 #include "vox/ray/discrete_ray.hpp"
 #include "vox/visibility/visibility.hpp"
+#include "yaml_util.hpp"
 
 namespace vox::harness {
 
@@ -68,120 +69,17 @@ bool Cell::has(const std::string& axis) const {
 
 namespace {
 
-/// Parsing context: the file name for messages, where relative paths resolve.
-struct Ctx {
-  std::string file;
+/// Parsing context: the file (typed reads and messages, yaml_util.hpp), where relative paths
+/// resolve.
+struct Ctx : yaml::Reader {
+  using yaml::Reader::Reader;
   fs::path base;
   fs::path repo;
   bool check_files = true;
   std::vector<std::string>* notes = nullptr;
 };
 
-int line_of(const YAML::Node& n) {
-  return n.Mark().line >= 0 ? n.Mark().line + 1 : 0;
-}
-
-[[noreturn]] void fail(const Ctx& c, const YAML::Node& n, const std::string& key,
-                       const std::string& problem) {
-  throw InvalidInput(c.file + ":" + std::to_string(line_of(n)) + ": " + key + ": " + problem);
-}
-
-std::string kind_name(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Null:
-      return "nothing";
-    default:
-      return "'" + n.Scalar() + "'";
-  }
-}
-
-void check_keys(const Ctx& c, const YAML::Node& map, const std::string& path,
-                const std::vector<std::string>& allowed) {
-  if (!map.IsMap()) fail(c, map, path, "expected a mapping, got " + kind_name(map));
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string k = it->first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      fail(c, it->first, path.empty() ? k : path + "." + k,
-           "unknown key (expected one of: " + list + ")");
-    }
-  }
-}
-
-std::string get_string(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(c, n, key, "expected a string, got " + kind_name(n));
-  return n.Scalar();
-}
-
-double get_double(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(c, n, key, "expected a number, got " + kind_name(n));
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    fail(c, n, key, "expected a number, got '" + n.Scalar() + "'");
-  }
-  if (!std::isfinite(v)) fail(c, n, key, "expected a finite number, got '" + n.Scalar() + "'");
-  return v;
-}
-
-int get_int(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(c, n, key, "expected an integer, got " + kind_name(n));
-  try {
-    return n.as<int>();
-  } catch (const YAML::Exception&) {
-    fail(c, n, key, "expected an integer, got '" + n.Scalar() + "'");
-  }
-}
-
-bool get_bool(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) fail(c, n, key, "expected true or false, got " + kind_name(n));
-  try {
-    return n.as<bool>();
-  } catch (const YAML::Exception&) {
-    fail(c, n, key, "expected true or false, got '" + n.Scalar() + "'");
-  }
-}
-
-double get_positive(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  const double v = get_double(c, n, key);
-  if (!(v > 0)) fail(c, n, key, "must be > 0, got " + n.Scalar());
-  return v;
-}
-
-int get_int_range(const Ctx& c, const YAML::Node& n, const std::string& key, int lo, int hi) {
-  const int v = get_int(c, n, key);
-  if (v < lo || v > hi)
-    fail(c, n, key,
-         "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + n.Scalar());
-  return v;
-}
-
-Vec3 get_vec3(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  if (!n.IsSequence() || n.size() != 3)
-    fail(c, n, key, "expected a list of 3 numbers, got " + kind_name(n));
-  return Vec3(get_double(c, n[0], key + "[0]"), get_double(c, n[1], key + "[1]"),
-              get_double(c, n[2], key + "[2]"));
-}
-
-/// A scalar or a list: the list's elements (an empty list is an error).
-std::vector<YAML::Node> items(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  std::vector<YAML::Node> out;
-  if (n.IsSequence()) {
-    for (const auto& e : n) out.push_back(e);
-    if (out.empty()) fail(c, n, key, "empty list");
-  } else if (n.IsNull()) {
-    fail(c, n, key, "missing value");
-  } else {
-    out.push_back(n);
-  }
-  return out;
-}
+using yaml::kind_name;
 
 std::string fmt_num(double v) {
   char b[32];
@@ -204,22 +102,22 @@ fs::path resolve_path(const Ctx& c, const std::string& p) {
 /// Canonical text of one axis value (also used for `where` filters).
 std::string canonical(const Ctx& c, const std::string& axis, const YAML::Node& n,
                       const std::string& key) {
-  if (axis == "resolution") return std::to_string(get_int_range(c, n, key, 1, 4096));
+  if (axis == "resolution") return std::to_string(c.integer(n, key, 1, 4096));
   if (axis == "voxel_size" || axis == "tau_image_px" || axis == "tau_depth_voxels")
-    return fmt_num(get_positive(c, n, key));
+    return fmt_num(c.positive(n, key));
   if (axis == "border") {
-    const int b = get_int(c, n, key);
-    if (b != 6 && b != 26) fail(c, n, key, "must be 6 or 26, got " + n.Scalar());
+    const int b = c.integer(n, key);
+    if (b != 6 && b != 26) c.fail(n, key, "must be 6 or 26, got " + n.Scalar());
     return std::to_string(b);
   }
-  const std::string s = get_string(c, n, key);
+  const std::string s = c.string(n, key);
   auto one_of = [&](std::initializer_list<const char*> ok) {
     std::string list;
     for (const char* o : ok) {
       if (s == o) return s;
       list += (list.empty() ? "" : ", ") + std::string(o);
     }
-    fail(c, n, key, "unknown value '" + s + "' (expected one of: " + list + ")");
+    c.fail(n, key, "unknown value '" + s + "' (expected one of: " + list + ")");
   };
   try {
     if (axis == "method") return one_of({"fast", "stabbing", "per-voxel"});
@@ -229,7 +127,7 @@ std::string canonical(const Ctx& c, const std::string& axis, const YAML::Node& n
     if (axis == "criterion") return Criterion::parse(s).name();
     if (axis == "rays") return to_string(parse_ray_options(s));
   } catch (const InvalidInput& e) {
-    fail(c, n, key, e.what());
+    c.fail(n, key, e.what());
   }
   return s;  // scene names, camera labels
 }
@@ -255,16 +153,16 @@ std::string axis_alias(const std::string& k) {
 // --- scenes ---------------------------------------------------------------------------------
 
 Eigen::Matrix3d parse_rotation(const Ctx& c, const YAML::Node& n, const std::string& key) {
-  check_keys(c, n, key, {"axis", "angle", "random"});
+  c.keys(n, key, {"axis", "angle", "random"});
   if (n["random"]) {
-    if (n["axis"] || n["angle"]) fail(c, n, key, "give either random or axis and angle");
+    if (n["axis"] || n["angle"]) c.fail(n, key, "give either random or axis and angle");
     return random_rotation(
-        static_cast<unsigned>(get_int_range(c, n["random"], key + ".random", 0, 1 << 30)));
+        static_cast<unsigned>(c.integer(n["random"], key + ".random", 0, 1 << 30)));
   }
-  if (!n["axis"] || !n["angle"]) fail(c, n, key, "needs axis [x, y, z] and angle (degrees)");
-  const Vec3 axis = get_vec3(c, n["axis"], key + ".axis");
-  if (axis.norm() == 0) fail(c, n["axis"], key + ".axis", "must be non-zero");
-  return rotation(axis.normalized(), get_double(c, n["angle"], key + ".angle") * M_PI / 180.0);
+  if (!n["axis"] || !n["angle"]) c.fail(n, key, "needs axis [x, y, z] and angle (degrees)");
+  const Vec3 axis = c.vec3(n["axis"], key + ".axis");
+  if (axis.norm() == 0) c.fail(n["axis"], key + ".axis", "must be non-zero");
+  return rotation(axis.normalized(), c.number(n["angle"], key + ".angle") * M_PI / 180.0);
 }
 
 /// Parse one solid; returns false for a missing optional mesh (a note is added).
@@ -273,43 +171,42 @@ bool parse_solid(const Ctx& c, const YAML::Node& n, const std::string& key, Soli
       {"mesh", SolidSpec::Kind::Mesh},   {"ball", SolidSpec::Kind::Ball},
       {"box", SolidSpec::Kind::Box},     {"ellipsoid", SolidSpec::Kind::Ellipsoid},
       {"torus", SolidSpec::Kind::Torus}, {"cylinder", SolidSpec::Kind::Cylinder}};
-  check_keys(c, n, key,
-             {"mesh", "ball", "box", "ellipsoid", "torus", "cylinder", "name", "scale", "rotate",
-              "translate", "optional"});
+  c.keys(n, key,
+         {"mesh", "ball", "box", "ellipsoid", "torus", "cylinder", "name", "scale", "rotate",
+          "translate", "optional"});
   std::string kind_key;
   for (const auto& [k, kind] : kinds)
     if (n[k]) {
       if (!kind_key.empty())
-        fail(c, n[k], key + "." + k, "a solid has one of mesh/ball/box/... only");
+        c.fail(n[k], key + "." + k, "a solid has one of mesh/ball/box/... only");
       kind_key = k;
       s.kind = kind;
     }
-  if (kind_key.empty())
-    fail(c, n, key, "needs one of: mesh, ball, box, ellipsoid, torus, cylinder");
-  const bool optional = n["optional"] ? get_bool(c, n["optional"], key + ".optional") : false;
+  if (kind_key.empty()) c.fail(n, key, "needs one of: mesh, ball, box, ellipsoid, torus, cylinder");
+  const bool optional = n["optional"] ? c.boolean(n["optional"], key + ".optional") : false;
   if (n["rotate"]) s.rotation = parse_rotation(c, n["rotate"], key + ".rotate");
-  if (n["translate"]) s.translate = get_vec3(c, n["translate"], key + ".translate");
+  if (n["translate"]) s.translate = c.vec3(n["translate"], key + ".translate");
   const YAML::Node body = n[kind_key];
   const std::string bk = key + "." + kind_key;
   if (s.kind == SolidSpec::Kind::Mesh) {
-    s.path = resolve_path(c, get_string(c, body, bk));
+    s.path = resolve_path(c, c.string(body, bk));
     s.name = s.path.stem().string();
     if (n["scale"]) {
       const YAML::Node sc = n["scale"];
       if (sc.IsSequence())
-        s.scale = get_vec3(c, sc, key + ".scale");
+        s.scale = c.vec3(sc, key + ".scale");
       else
-        s.scale = Vec3::Constant(get_double(c, sc, key + ".scale"));
-      if ((s.scale.array() == 0).any()) fail(c, sc, key + ".scale", "must be non-zero");
+        s.scale = Vec3::Constant(c.number(sc, key + ".scale"));
+      if ((s.scale.array() == 0).any()) c.fail(sc, key + ".scale", "must be non-zero");
     }
     if (c.check_files && !fs::is_regular_file(s.path)) {
-      if (!optional) fail(c, body, bk, "file not found: " + s.path.string());
+      if (!optional) c.fail(body, bk, "file not found: " + s.path.string());
       if (c.notes) c.notes->push_back("skipped missing optional mesh " + s.path.string());
       return false;
     }
   } else {
-    if (n["scale"]) fail(c, n["scale"], key + ".scale", "only meshes take scale (give sizes)");
-    if (n["optional"]) fail(c, n["optional"], key + ".optional", "only meshes can be optional");
+    if (n["scale"]) c.fail(n["scale"], key + ".scale", "only meshes take scale (give sizes)");
+    if (n["optional"]) c.fail(n["optional"], key + ".optional", "only meshes can be optional");
     std::vector<std::string> need;
     switch (s.kind) {
       case SolidSpec::Kind::Ball:
@@ -330,35 +227,35 @@ bool parse_solid(const Ctx& c, const YAML::Node& n, const std::string& key, Soli
     }
     std::vector<std::string> allowed = need;
     allowed.push_back("centre");
-    check_keys(c, body, bk, allowed);
+    c.keys(body, bk, allowed);
     for (const auto& k : need)
-      if (!body[k]) fail(c, body, bk, "missing key '" + k + "'");
-    if (body["centre"]) s.centre = get_vec3(c, body["centre"], bk + ".centre");
+      if (!body[k]) c.fail(body, bk, "missing key '" + k + "'");
+    if (body["centre"]) s.centre = c.vec3(body["centre"], bk + ".centre");
     s.name = kind_key;
     switch (s.kind) {
       case SolidSpec::Kind::Ball:
-        s.size = Vec3::Constant(get_positive(c, body["radius"], bk + ".radius"));
+        s.size = Vec3::Constant(c.positive(body["radius"], bk + ".radius"));
         break;
       case SolidSpec::Kind::Box:
       case SolidSpec::Kind::Ellipsoid: {
         const std::string k = need[0];
-        s.size = get_vec3(c, body[k], bk + "." + k);
-        if ((s.size.array() <= 0).any()) fail(c, body[k], bk + "." + k, "must be > 0");
+        s.size = c.vec3(body[k], bk + "." + k);
+        if ((s.size.array() <= 0).any()) c.fail(body[k], bk + "." + k, "must be > 0");
         break;
       }
       case SolidSpec::Kind::Torus:
-        s.size = Vec3(get_positive(c, body["major"], bk + ".major"),
-                      get_positive(c, body["minor"], bk + ".minor"), 0);
+        s.size = Vec3(c.positive(body["major"], bk + ".major"),
+                      c.positive(body["minor"], bk + ".minor"), 0);
         if (s.size.y() >= s.size.x())
-          fail(c, body["minor"], bk + ".minor", "must be smaller than major");
+          c.fail(body["minor"], bk + ".minor", "must be smaller than major");
         break;
       default:
-        s.size = Vec3(get_positive(c, body["radius"], bk + ".radius"),
-                      get_positive(c, body["half_height"], bk + ".half_height"), 0);
+        s.size = Vec3(c.positive(body["radius"], bk + ".radius"),
+                      c.positive(body["half_height"], bk + ".half_height"), 0);
         break;
     }
   }
-  if (n["name"]) s.name = get_string(c, n["name"], key + ".name");
+  if (n["name"]) s.name = c.string(n["name"], key + ".name");
   return true;
 }
 
@@ -373,9 +270,9 @@ bool parse_scene(const Ctx& c, const YAML::Node& n, const std::string& key, Scen
       return true;
     }
     if (v.rfind("paper:", 0) == 0)
-      fail(c, n, key, "unknown built-in scene '" + v + "' (paper:two-spheres, paper:two-cuboids)");
+      c.fail(n, key, "unknown built-in scene '" + v + "' (paper:two-spheres, paper:two-cuboids)");
     const fs::path p = resolve_path(c, v);
-    if (c.check_files && !fs::is_regular_file(p)) fail(c, n, key, "file not found: " + p.string());
+    if (c.check_files && !fs::is_regular_file(p)) c.fail(n, key, "file not found: " + p.string());
     s.name = p.stem().string();
     if (volume_format_from_extension(p)) {  // .vol .binvox .nrrd .vti .raw
       s.volume = p;
@@ -387,23 +284,26 @@ bool parse_scene(const Ctx& c, const YAML::Node& n, const std::string& key, Scen
     }
     return true;
   }
-  check_keys(c, n, key, {"name", "builtin", "volume", "solids", "allow_open"});
+  c.keys(n, key, {"name", "builtin", "volume", "solids", "allow_open", "allow_self_intersections"});
   const int sources = !!n["builtin"] + !!n["volume"] + !!n["solids"];
-  if (sources != 1) fail(c, n, key, "needs exactly one of builtin, volume, solids");
-  if (n["allow_open"]) s.allow_open = get_bool(c, n["allow_open"], key + ".allow_open");
+  if (sources != 1) c.fail(n, key, "needs exactly one of builtin, volume, solids");
+  if (n["allow_open"]) s.allow_open = c.boolean(n["allow_open"], key + ".allow_open");
+  if (n["allow_self_intersections"])
+    s.allow_self_intersections =
+        c.boolean(n["allow_self_intersections"], key + ".allow_self_intersections");
   if (n["builtin"]) {
     if (!parse_scene(c, n["builtin"], key + ".builtin", s)) return false;
     if (s.builtin.empty())
-      fail(c, n["builtin"], key + ".builtin", "expected paper:two-spheres or paper:two-cuboids");
+      c.fail(n["builtin"], key + ".builtin", "expected paper:two-spheres or paper:two-cuboids");
   } else if (n["volume"]) {
-    s.volume = resolve_path(c, get_string(c, n["volume"], key + ".volume"));
+    s.volume = resolve_path(c, c.string(n["volume"], key + ".volume"));
     if (c.check_files && !fs::is_regular_file(s.volume))
-      fail(c, n["volume"], key + ".volume", "file not found: " + s.volume.string());
+      c.fail(n["volume"], key + ".volume", "file not found: " + s.volume.string());
     s.name = s.volume.stem().string();
   } else {
     const YAML::Node list = n["solids"];
     if (!list.IsSequence() || list.size() == 0)
-      fail(c, list, key + ".solids", "expected a non-empty list of solids");
+      c.fail(list, key + ".solids", "expected a non-empty list of solids");
     for (std::size_t i = 0; i < list.size(); ++i) {
       SolidSpec solid;
       if (parse_solid(c, list[i], key + ".solids[" + std::to_string(i) + "]", solid))
@@ -411,7 +311,7 @@ bool parse_scene(const Ctx& c, const YAML::Node& n, const std::string& key, Scen
     }
     for (const auto& solid : s.solids) s.name += (s.name.empty() ? "" : "+") + solid.name;
   }
-  if (n["name"]) s.name = get_string(c, n["name"], key + ".name");
+  if (n["name"]) s.name = c.string(n["name"], key + ".name");
   if (s.solids.empty() && s.builtin.empty() && s.volume.empty()) {
     if (c.notes) c.notes->push_back("skipped scene '" + s.name + "': none of its meshes exists");
     return false;
@@ -434,29 +334,27 @@ struct SplitMix {
 };
 
 void parse_cameras(const Ctx& c, const YAML::Node& n, std::vector<CameraSpec>& out) {
-  for (const auto& e : items(c, n, "cameras")) {
+  for (const auto& e : c.items(n, "cameras")) {
     const std::string key = "cameras[" + std::to_string(out.size()) + "]";
-    check_keys(c, e, key, {"ortho", "persp", "random", "name", "look_at", "up", "fov"});
+    c.keys(e, key, {"ortho", "persp", "random", "name", "look_at", "up", "fov"});
     const int kinds = !!e["ortho"] + !!e["persp"] + !!e["random"];
-    if (kinds != 1) fail(c, e, key, "needs exactly one of ortho, persp, random");
+    if (kinds != 1) c.fail(e, key, "needs exactly one of ortho, persp, random");
     if (e["random"]) {
       const YAML::Node r = e["random"];
-      check_keys(c, r, key + ".random", {"count", "seed", "kind", "distance"});
-      if (!r["count"]) fail(c, r, key + ".random", "missing key 'count'");
-      const int count = get_int_range(c, r["count"], key + ".random.count", 1, 10000);
-      const int seed =
-          r["seed"] ? get_int_range(c, r["seed"], key + ".random.seed", 0, 1 << 30) : 1;
+      c.keys(r, key + ".random", {"count", "seed", "kind", "distance"});
+      if (!r["count"]) c.fail(r, key + ".random", "missing key 'count'");
+      const int count = c.integer(r["count"], key + ".random.count", 1, 10000);
+      const int seed = r["seed"] ? c.integer(r["seed"], key + ".random.seed", 0, 1 << 30) : 1;
       const std::string kind =
-          r["kind"] ? get_string(c, r["kind"], key + ".random.kind") : std::string("ortho");
+          r["kind"] ? c.string(r["kind"], key + ".random.kind") : std::string("ortho");
       if (kind != "ortho" && kind != "persp")
-        fail(c, r["kind"], key + ".random.kind", "expected ortho or persp, got '" + kind + "'");
-      const double dist =
-          r["distance"] ? get_positive(c, r["distance"], key + ".random.distance") : 3.0;
+        c.fail(r["kind"], key + ".random.kind", "expected ortho or persp, got '" + kind + "'");
+      const double dist = r["distance"] ? c.positive(r["distance"], key + ".random.distance") : 3.0;
       if (kind == "persp" && dist <= 1.0)
-        fail(c, r["distance"], key + ".random.distance",
-             "must be > 1 (in half-diagonals of the grid box) so the camera is outside the grid");
+        c.fail(r["distance"], key + ".random.distance",
+               "must be > 1 (in half-diagonals of the grid box) so the camera is outside the grid");
       if (kind == "ortho" && r["distance"])
-        fail(c, r["distance"], key + ".random.distance", "only for kind persp");
+        c.fail(r["distance"], key + ".random.distance", "only for kind persp");
       SplitMix rng{static_cast<std::uint64_t>(seed) * 0x2545f4914f6cdd1dull + 1};
       for (int i = 0; i < count; ++i) {
         const double z = 2 * rng.uniform() - 1, phi = 2 * M_PI * rng.uniform();
@@ -480,17 +378,17 @@ void parse_cameras(const Ctx& c, const YAML::Node& n, std::vector<CameraSpec>& o
     CameraSpec cs;
     cs.perspective = !!e["persp"];
     const std::string kk = key + (cs.perspective ? ".persp" : ".ortho");
-    cs.vec = get_vec3(c, e[cs.perspective ? "persp" : "ortho"], kk);
-    if (e["up"]) cs.up = get_vec3(c, e["up"], key + ".up");
+    cs.vec = c.vec3(e[cs.perspective ? "persp" : "ortho"], kk);
+    if (e["up"]) cs.up = c.vec3(e["up"], key + ".up");
     if (cs.perspective) {
-      if (e["look_at"]) cs.look_at = get_vec3(c, e["look_at"], key + ".look_at");
+      if (e["look_at"]) cs.look_at = c.vec3(e["look_at"], key + ".look_at");
       if (e["fov"]) {
-        cs.fov = get_double(c, e["fov"], key + ".fov");
-        if (!(cs.fov > 0 && cs.fov < 180)) fail(c, e["fov"], key + ".fov", "must be in (0, 180)");
+        cs.fov = c.number(e["fov"], key + ".fov");
+        if (!(cs.fov > 0 && cs.fov < 180)) c.fail(e["fov"], key + ".fov", "must be in (0, 180)");
       }
     } else {
-      if (e["look_at"]) fail(c, e["look_at"], key + ".look_at", "only perspective cameras");
-      if (e["fov"]) fail(c, e["fov"], key + ".fov", "only perspective cameras");
+      if (e["look_at"]) c.fail(e["look_at"], key + ".look_at", "only perspective cameras");
+      if (e["fov"]) c.fail(e["fov"], key + ".fov", "only perspective cameras");
     }
     try {
       if (cs.perspective)
@@ -499,18 +397,18 @@ void parse_cameras(const Ctx& c, const YAML::Node& n, std::vector<CameraSpec>& o
       else
         (void)Camera::orthographic(cs.vec, cs.up);
     } catch (const InvalidInput& ex) {
-      fail(c, e, key, ex.what());
+      c.fail(e, key, ex.what());
     }
     cs.label = (cs.perspective ? "persp:" : "ortho:") + fmt_vec(cs.vec);
     if (cs.look_at) cs.label += ";look_at=" + fmt_vec(*cs.look_at);
     if (e["up"]) cs.label += ";up=" + fmt_vec(cs.up);
     if (e["fov"]) cs.label += ";fov=" + fmt_num(cs.fov);
-    cs.name = e["name"] ? get_string(c, e["name"], key + ".name") : cs.label;
+    cs.name = e["name"] ? c.string(e["name"], key + ".name") : cs.label;
     out.push_back(cs);
   }
   std::set<std::string> seen;
   for (const auto& cs : out)
-    if (!seen.insert(cs.label).second) fail(c, n, "cameras", "duplicate camera " + cs.label);
+    if (!seen.insert(cs.label).second) c.fail(n, "cameras", "duplicate camera " + cs.label);
 }
 
 // --- ray_pairs --------------------------------------------------------------------------------
@@ -519,102 +417,101 @@ void parse_cameras(const Ctx& c, const YAML::Node& n, std::vector<CameraSpec>& o
 void parse_ray_pairs(const Ctx& c, const YAML::Node& n, Config& cfg) {
   RayPairsSpec& rp = cfg.ray_pairs;
   if (n.IsScalar()) {
-    rp.enabled = get_bool(c, n, "ray_pairs");
+    rp.enabled = c.boolean(n, "ray_pairs");
   } else {
-    check_keys(c, n, "ray_pairs", {"rays", "panel", "magnify"});
+    c.keys(n, "ray_pairs", {"rays", "panel", "magnify"});
     rp.enabled = true;
     if (const YAML::Node r = n["rays"]) {
       if (!r.IsSequence() || r.size() != 2)
-        fail(c, r, "ray_pairs.rays", "expected a list of 2 ray models, got " + kind_name(r));
+        c.fail(r, "ray_pairs.rays", "expected a list of 2 ray models, got " + kind_name(r));
       rp.first = canonical(c, "rays", r[0], "ray_pairs.rays[0]");
       rp.second = canonical(c, "rays", r[1], "ray_pairs.rays[1]");
       if (rp.first == rp.second)
-        fail(c, r, "ray_pairs.rays", "the two ray models are the same ('" + rp.first + "')");
+        c.fail(r, "ray_pairs.rays", "the two ray models are the same ('" + rp.first + "')");
     }
     if (const YAML::Node p = n["panel"]) {
-      rp.panel = get_string(c, p, "ray_pairs.panel");
+      rp.panel = c.string(p, "ray_pairs.panel");
       if (rp.panel.empty() ||
           rp.panel.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                      "0123456789_-.") != std::string::npos)
-        fail(c, p, "ray_pairs.panel", "use letters, digits, '_', '-', '.' only (it names a file)");
+        c.fail(p, "ray_pairs.panel", "use letters, digits, '_', '-', '.' only (it names a file)");
     }
-    if (n["magnify"]) rp.magnify = get_int_range(c, n["magnify"], "ray_pairs.magnify", 1, 16);
+    if (n["magnify"]) rp.magnify = c.integer(n["magnify"], "ray_pairs.magnify", 1, 16);
   }
   if (!rp.enabled) return;
-  if (!cfg.has_cameras) fail(c, n, "ray_pairs", "needs cameras");
+  if (!cfg.has_cameras) c.fail(n, "ray_pairs", "needs cameras");
   const Axis* rays = cfg.axis("rays");
   for (const std::string& v : {rp.first, rp.second})
     if (std::find(rays->values.begin(), rays->values.end(), v) == rays->values.end())
-      fail(c, n, "ray_pairs",
-           "ray model '" + v + "' is not a value of the rays axis (add it to rays)");
+      c.fail(n, "ray_pairs",
+             "ray model '" + v + "' is not a value of the rays axis (add it to rays)");
   for (const auto& z : cfg.zip)
     if (std::find(z.begin(), z.end(), "rays") != z.end())
-      fail(c, n, "ray_pairs", "needs rays as a plain axis, not zipped");
+      c.fail(n, "ray_pairs", "needs rays as a plain axis, not zipped");
 }
 
 // --- panels ---------------------------------------------------------------------------------
 
 void parse_panels(const Ctx& c, const YAML::Node& n, Config& cfg) {
-  if (!n.IsSequence()) fail(c, n, "images.panels", "expected a list, got " + kind_name(n));
+  if (!n.IsSequence()) c.fail(n, "images.panels", "expected a list, got " + kind_name(n));
   std::set<std::string> names;
   for (std::size_t i = 0; i < n.size(); ++i) {
     const YAML::Node p = n[i];
     const std::string key = "images.panels[" + std::to_string(i) + "]";
-    check_keys(c, p, key,
-               {"name", "title", "rows", "cols", "where", "exact_row", "crop", "magnify"});
+    c.keys(p, key, {"name", "title", "rows", "cols", "where", "exact_row", "crop", "magnify"});
     PanelSpec ps;
-    if (!p["name"]) fail(c, p, key, "missing key 'name'");
-    ps.name = get_string(c, p["name"], key + ".name");
+    if (!p["name"]) c.fail(p, key, "missing key 'name'");
+    ps.name = c.string(p["name"], key + ".name");
     if (ps.name.empty() ||
         ps.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOP"
                                   "QRSTUVWXYZ0123456789_-.") != std::string::npos)
-      fail(c, p["name"], key + ".name", "use letters, digits, '_', '-', '.' only");
-    if (!names.insert(ps.name).second) fail(c, p["name"], key + ".name", "duplicate panel name");
-    if (p["title"]) ps.title = get_string(c, p["title"], key + ".title");
+      c.fail(p["name"], key + ".name", "use letters, digits, '_', '-', '.' only");
+    if (!names.insert(ps.name).second) c.fail(p["name"], key + ".name", "duplicate panel name");
+    if (p["title"]) ps.title = c.string(p["title"], key + ".title");
     for (const char* rc : {"rows", "cols"}) {
       if (!p[rc]) continue;
-      std::string a = axis_alias(get_string(c, p[rc], key + "." + rc));
-      if (!cfg.axis(a)) fail(c, p[rc], key + "." + rc, "not a sweep axis: '" + a + "'");
+      std::string a = axis_alias(c.string(p[rc], key + "." + rc));
+      if (!cfg.axis(a)) c.fail(p[rc], key + "." + rc, "not a sweep axis: '" + a + "'");
       (std::string(rc) == "rows" ? ps.rows : ps.cols) = a;
     }
     if (p["where"]) {
       const YAML::Node w = p["where"];
-      if (!w.IsMap()) fail(c, w, key + ".where", "expected a mapping axis: value");
+      if (!w.IsMap()) c.fail(w, key + ".where", "expected a mapping axis: value");
       for (auto it = w.begin(); it != w.end(); ++it) {
         const std::string a = axis_alias(it->first.Scalar());
         const std::string wk = key + ".where." + it->first.Scalar();
         const Axis* ax = cfg.axis(a);
-        if (!ax) fail(c, it->first, wk, "not a sweep axis");
+        if (!ax) c.fail(it->first, wk, "not a sweep axis");
         std::string v;
         if (a == "camera") {
-          const std::string s = get_string(c, it->second, wk);
+          const std::string s = c.string(it->second, wk);
           for (const auto& cs : cfg.cameras)
             if (cs.name == s || cs.label == s) v = cs.label;
-          if (v.empty()) fail(c, it->second, wk, "no camera named '" + s + "'");
+          if (v.empty()) c.fail(it->second, wk, "no camera named '" + s + "'");
         } else {
           v = canonical(c, a, it->second, wk);
         }
         if (std::find(ax->values.begin(), ax->values.end(), v) == ax->values.end())
-          fail(c, it->second, wk, "value '" + v + "' is not in the sweep");
+          c.fail(it->second, wk, "value '" + v + "' is not in the sweep");
         ps.where.emplace_back(a, v);
       }
     }
-    if (p["exact_row"]) ps.exact_row = get_bool(c, p["exact_row"], key + ".exact_row");
+    if (p["exact_row"]) ps.exact_row = c.boolean(p["exact_row"], key + ".exact_row");
     if (p["crop"]) {
       const YAML::Node cr = p["crop"];
       if (!cr.IsSequence() || cr.size() != 4)
-        fail(c, cr, key + ".crop", "expected [x, y, w, h] (fractions of the image)");
+        c.fail(cr, key + ".crop", "expected [x, y, w, h] (fractions of the image)");
       for (int k = 0; k < 4; ++k) {
-        ps.crop[k] = get_double(c, cr[k], key + ".crop[" + std::to_string(k) + "]");
+        ps.crop[k] = c.number(cr[k], key + ".crop[" + std::to_string(k) + "]");
         if (ps.crop[k] < 0 || ps.crop[k] > 1)
-          fail(c, cr[k], key + ".crop", "fractions must be in [0, 1]");
+          c.fail(cr[k], key + ".crop", "fractions must be in [0, 1]");
       }
       if (ps.crop[2] <= 0 || ps.crop[3] <= 0 || ps.crop[0] + ps.crop[2] > 1 + 1e-12 ||
           ps.crop[1] + ps.crop[3] > 1 + 1e-12)
-        fail(c, cr, key + ".crop", "the rectangle must be non-empty and inside the image");
+        c.fail(cr, key + ".crop", "the rectangle must be non-empty and inside the image");
       ps.has_crop = true;
     }
-    if (p["magnify"]) ps.magnify = get_int_range(c, p["magnify"], key + ".magnify", 1, 16);
+    if (p["magnify"]) ps.magnify = c.integer(p["magnify"], key + ".magnify", 1, 16);
     if (ps.exact_row) cfg.images.exact = true;
     cfg.images.panels.push_back(ps);
   }
@@ -630,8 +527,7 @@ Config parse_config(const std::string& text, const std::string& filename, const 
   cfg.source = filename;
   cfg.text = text;
   cfg.base_dir = base_dir;
-  Ctx c;
-  c.file = filename;
+  Ctx c(filename);
   c.base = base_dir;
   c.check_files = options.check_files;
   c.notes = &cfg.notes;
@@ -640,35 +536,29 @@ Config parse_config(const std::string& text, const std::string& filename, const 
     const bool in_tree = b.filename() == "configs" && b.parent_path().filename() == "experiments";
     c.repo = in_tree ? b.parent_path().parent_path() : fs::path(VOX_HARNESS_SOURCE_DIR);
   }
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InvalidInput(filename + ":" + std::to_string(e.mark.line + 1) + ": yaml: " + e.msg);
-  }
-  if (!root.IsMap()) fail(c, root, "config", "expected a mapping at the top level");
-  check_keys(c, root, "",
-             {"name", "description", "scene", "grid", "voxelizer", "surface", "normals", "cameras",
-              "criteria", "rays", "references", "metrics", "images", "zip", "ray_pairs"});
+  const YAML::Node root = yaml::load(text, filename);
+  if (!root.IsMap()) c.fail(root, "config", "expected a mapping at the top level");
+  c.keys(root, "",
+         {"name", "description", "scene", "grid", "voxelizer", "surface", "normals", "cameras",
+          "criteria", "rays", "references", "metrics", "images", "zip", "ray_pairs"});
 
-  cfg.name =
-      root["name"] ? get_string(c, root["name"], "name") : fs::path(filename).stem().string();
+  cfg.name = root["name"] ? c.string(root["name"], "name") : fs::path(filename).stem().string();
   if (cfg.name.empty() ||
       cfg.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOP"
                                  "QRSTUVWXYZ0123456789_-.") != std::string::npos)
-    fail(c, root["name"], "name", "use letters, digits, '_', '-', '.' only (it names a folder)");
-  if (root["description"]) cfg.description = get_string(c, root["description"], "description");
+    c.fail(root["name"], "name", "use letters, digits, '_', '-', '.' only (it names a folder)");
+  if (root["description"]) cfg.description = c.string(root["description"], "description");
 
   auto add_axis = [&](const std::string& name, const YAML::Node& n, const std::string& key) {
     Axis a;
     a.name = name;
-    a.line = line_of(n);
-    const auto list = items(c, n, key);
+    a.line = yaml::line(n);
+    const auto list = c.items(n, key);
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string v =
           canonical(c, name, list[i], n.IsSequence() ? key + "[" + std::to_string(i) + "]" : key);
       if (std::find(a.values.begin(), a.values.end(), v) != a.values.end())
-        fail(c, list[i], key, "duplicate value '" + v + "'");
+        c.fail(list[i], key, "duplicate value '" + v + "'");
       a.values.push_back(v);
     }
     cfg.axes.push_back(a);
@@ -678,21 +568,21 @@ Config parse_config(const std::string& text, const std::string& filename, const 
   };
 
   // scene
-  if (!root["scene"]) fail(c, root, "scene", "missing (a built-in name, a file, or a mapping)");
+  if (!root["scene"]) c.fail(root, "scene", "missing (a built-in name, a file, or a mapping)");
   {
     const YAML::Node sn = root["scene"];
-    const auto list = items(c, sn, "scene");
-    Axis a{"scene", {}, line_of(sn)};
+    const auto list = c.items(sn, "scene");
+    Axis a{"scene", {}, yaml::line(sn)};
     for (std::size_t i = 0; i < list.size(); ++i) {
       SceneSpec s;
       const std::string key = sn.IsSequence() ? "scene[" + std::to_string(i) + "]" : "scene";
       if (!parse_scene(c, list[i], key, s)) continue;
       for (const auto& o : cfg.scenes)
-        if (o.name == s.name) fail(c, list[i], key, "duplicate scene name '" + s.name + "'");
+        if (o.name == s.name) c.fail(list[i], key, "duplicate scene name '" + s.name + "'");
       a.values.push_back(s.name);
       cfg.scenes.push_back(s);
     }
-    if (cfg.scenes.empty()) fail(c, sn, "scene", "no scene left (every mesh file is missing)");
+    if (cfg.scenes.empty()) c.fail(sn, "scene", "no scene left (every mesh file is missing)");
     cfg.axes.push_back(a);
   }
   const bool all_geometry = std::all_of(cfg.scenes.begin(), cfg.scenes.end(),
@@ -700,12 +590,12 @@ Config parse_config(const std::string& text, const std::string& filename, const 
 
   // grid
   if (const YAML::Node g = root["grid"]) {
-    check_keys(c, g, "grid", {"resolution", "voxel_size", "padding"});
+    c.keys(g, "grid", {"resolution", "voxel_size", "padding"});
     if (g["resolution"] && g["voxel_size"])
-      fail(c, g["voxel_size"], "grid.voxel_size", "give resolution or voxel_size, not both");
+      c.fail(g["voxel_size"], "grid.voxel_size", "give resolution or voxel_size, not both");
     if (g["resolution"]) add_axis("resolution", g["resolution"], "grid.resolution");
     if (g["voxel_size"]) add_axis("voxel_size", g["voxel_size"], "grid.voxel_size");
-    if (g["padding"]) cfg.padding = get_int_range(c, g["padding"], "grid.padding", 1, 64);
+    if (g["padding"]) cfg.padding = c.integer(g["padding"], "grid.padding", 1, 64);
   }
   if (!cfg.axis("resolution") && !cfg.axis("voxel_size")) {
     int res = cfg.scenes.front().default_resolution;
@@ -716,14 +606,14 @@ Config parse_config(const std::string& text, const std::string& filename, const 
 
   // voxelizer, surface
   if (const YAML::Node v = root["voxelizer"]) {
-    check_keys(c, v, "voxelizer", {"method", "components"});
+    c.keys(v, "voxelizer", {"method", "components"});
     if (v["method"]) add_axis("method", v["method"], "voxelizer.method");
     if (v["components"]) add_axis("components", v["components"], "voxelizer.components");
   }
   if (!cfg.axis("method")) add_default_axis("method", {"fast"});
   if (!cfg.axis("components")) add_default_axis("components", {"keep-all"});
   if (const YAML::Node s = root["surface"]) {
-    check_keys(c, s, "surface", {"border"});
+    c.keys(s, "surface", {"border"});
     if (s["border"]) add_axis("border", s["border"], "surface.border");
   }
   if (!cfg.axis("border")) add_default_axis("border", {"6"});
@@ -736,14 +626,14 @@ Config parse_config(const std::string& text, const std::string& filename, const 
   if (!all_geometry)
     for (const auto& v : cfg.axis("normals")->values)
       if (v == "true")
-        fail(c, root["normals"], "normals",
-             "'true' needs meshes or primitives; a scene is a volume file");
+        c.fail(root["normals"], "normals",
+               "'true' needs meshes or primitives; a scene is a volume file");
 
   // cameras and what depends on them
   cfg.has_cameras = !!root["cameras"];
   if (cfg.has_cameras) {
     parse_cameras(c, root["cameras"], cfg.cameras);
-    Axis a{"camera", {}, line_of(root["cameras"])};
+    Axis a{"camera", {}, yaml::line(root["cameras"])};
     for (const auto& cs : cfg.cameras) a.values.push_back(cs.label);
     cfg.axes.push_back(a);
     if (root["criteria"])
@@ -761,32 +651,31 @@ Config parse_config(const std::string& text, const std::string& filename, const 
     if (!all_geometry)
       for (const auto& v : cfg.axis("reference")->values)
         if (v == "mesh")
-          fail(c, root["references"], "references",
-               "'mesh' needs meshes or primitives; a scene is a volume file");
+          c.fail(root["references"], "references",
+                 "'mesh' needs meshes or primitives; a scene is a volume file");
   } else {
     for (const char* k : {"criteria", "rays", "references"})
-      if (root[k]) fail(c, root[k], k, "needs cameras (a config without cameras measures normals)");
+      if (root[k]) c.fail(root[k], k, "needs cameras (a config without cameras measures normals)");
   }
 
   // metrics
   if (const YAML::Node m = root["metrics"]) {
-    check_keys(
-        c, m, "metrics",
+    c.keys(
+        m, "metrics",
         {"tau_image_px", "tau_depth_voxels", "coverage_refine", "pixels_per_voxel", "mesh_detail"});
-    if (!cfg.has_cameras) fail(c, m, "metrics", "needs cameras");
+    if (!cfg.has_cameras) c.fail(m, "metrics", "needs cameras");
     if (m["tau_image_px"]) add_axis("tau_image_px", m["tau_image_px"], "metrics.tau_image_px");
     if (m["tau_depth_voxels"])
       add_axis("tau_depth_voxels", m["tau_depth_voxels"], "metrics.tau_depth_voxels");
     if (m["coverage_refine"])
-      cfg.coverage_refine = get_int_range(c, m["coverage_refine"], "metrics.coverage_refine", 1, 8);
+      cfg.coverage_refine = c.integer(m["coverage_refine"], "metrics.coverage_refine", 1, 8);
     if (m["pixels_per_voxel"]) {
-      cfg.metrics_pixels_per_voxel =
-          get_positive(c, m["pixels_per_voxel"], "metrics.pixels_per_voxel");
+      cfg.metrics_pixels_per_voxel = c.positive(m["pixels_per_voxel"], "metrics.pixels_per_voxel");
       if (cfg.metrics_pixels_per_voxel > 8)
-        fail(c, m["pixels_per_voxel"], "metrics.pixels_per_voxel", "must be ≤ 8");
+        c.fail(m["pixels_per_voxel"], "metrics.pixels_per_voxel", "must be ≤ 8");
     }
     if (m["mesh_detail"])
-      cfg.mesh_detail = get_int_range(c, m["mesh_detail"], "metrics.mesh_detail", 1, 8);
+      cfg.mesh_detail = c.integer(m["mesh_detail"], "metrics.mesh_detail", 1, 8);
   }
   if (cfg.has_cameras) {
     if (!cfg.axis("tau_image_px")) add_default_axis("tau_image_px", {"1"});
@@ -795,21 +684,19 @@ Config parse_config(const std::string& text, const std::string& filename, const 
 
   // images
   if (const YAML::Node im = root["images"]) {
-    check_keys(c, im, "images",
-               {"cells", "exact", "errors", "pixels_per_voxel", "splat_px", "panels"});
-    if (!cfg.has_cameras) fail(c, im, "images", "needs cameras");
-    if (im["cells"]) cfg.images.cells = get_bool(c, im["cells"], "images.cells");
-    if (im["exact"]) cfg.images.exact = get_bool(c, im["exact"], "images.exact");
-    if (im["errors"]) cfg.images.errors = get_bool(c, im["errors"], "images.errors");
+    c.keys(im, "images", {"cells", "exact", "errors", "pixels_per_voxel", "splat_px", "panels"});
+    if (!cfg.has_cameras) c.fail(im, "images", "needs cameras");
+    if (im["cells"]) cfg.images.cells = c.boolean(im["cells"], "images.cells");
+    if (im["exact"]) cfg.images.exact = c.boolean(im["exact"], "images.exact");
+    if (im["errors"]) cfg.images.errors = c.boolean(im["errors"], "images.errors");
     if (im["pixels_per_voxel"]) {
-      cfg.images.pixels_per_voxel =
-          get_positive(c, im["pixels_per_voxel"], "images.pixels_per_voxel");
+      cfg.images.pixels_per_voxel = c.positive(im["pixels_per_voxel"], "images.pixels_per_voxel");
       if (cfg.images.pixels_per_voxel > 16)
-        fail(c, im["pixels_per_voxel"], "images.pixels_per_voxel", "must be ≤ 16");
+        c.fail(im["pixels_per_voxel"], "images.pixels_per_voxel", "must be ≤ 16");
     }
-    if (im["splat_px"]) cfg.images.splat_px = get_positive(c, im["splat_px"], "images.splat_px");
+    if (im["splat_px"]) cfg.images.splat_px = c.positive(im["splat_px"], "images.splat_px");
     if (im["panels"]) {
-      if (!cfg.images.cells) fail(c, im["panels"], "images.panels", "needs images.cells: true");
+      if (!cfg.images.cells) c.fail(im["panels"], "images.panels", "needs images.cells: true");
       parse_panels(c, im["panels"], cfg);
     }
   } else if (!cfg.has_cameras) {
@@ -818,28 +705,28 @@ Config parse_config(const std::string& text, const std::string& filename, const 
 
   // zip
   if (const YAML::Node z = root["zip"]) {
-    if (!z.IsSequence()) fail(c, z, "zip", "expected a list of lists of axis names");
+    if (!z.IsSequence()) c.fail(z, "zip", "expected a list of lists of axis names");
     std::set<std::string> used;
     for (std::size_t i = 0; i < z.size(); ++i) {
       const std::string key = "zip[" + std::to_string(i) + "]";
       const YAML::Node g = z[i];
       if (!g.IsSequence() || g.size() < 2)
-        fail(c, g, key, "expected a list of at least 2 axis names");
+        c.fail(g, key, "expected a list of at least 2 axis names");
       std::vector<std::string> group;
       std::size_t len = 0;
       std::string first;
       for (std::size_t k = 0; k < g.size(); ++k) {
-        const std::string a = axis_alias(get_string(c, g[k], key));
+        const std::string a = axis_alias(c.string(g[k], key));
         const Axis* ax = cfg.axis(a);
-        if (!ax) fail(c, g[k], key, "not a sweep axis: '" + a + "'");
-        if (!used.insert(a).second) fail(c, g[k], key, "axis '" + a + "' is zipped twice");
+        if (!ax) c.fail(g[k], key, "not a sweep axis: '" + a + "'");
+        if (!used.insert(a).second) c.fail(g[k], key, "axis '" + a + "' is zipped twice");
         if (k == 0) {
           len = ax->values.size();
           first = a;
         } else if (ax->values.size() != len) {
-          fail(c, g[k], key,
-               "axes " + first + " (" + std::to_string(len) + " values) and " + a + " (" +
-                   std::to_string(ax->values.size()) + " values) differ in length");
+          c.fail(g[k], key,
+                 "axes " + first + " (" + std::to_string(len) + " values) and " + a + " (" +
+                     std::to_string(ax->values.size()) + " values) differ in length");
         }
         group.push_back(a);
       }

@@ -10,16 +10,13 @@
 #include <ctime>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "build_info.hpp"
-#include "text_util.hpp"
 #include "vox/core/error.hpp"
 
 namespace vox::harness {
 
 namespace fs = std::filesystem;
-using cli::json_str;
 
 std::string command_output(const std::string& cmd) {
   std::string out;
@@ -36,37 +33,6 @@ std::string shell_quote(const std::string& s) {
   std::string o = "'";
   for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return o + "'";
-}
-
-std::optional<std::string> meta_field(const std::string& json, const std::string& key) {
-  const std::string pat = "\n  " + json_str(key) + ": ";
-  const auto at = json.find(pat);
-  if (at == std::string::npos) return std::nullopt;
-  std::size_t i = at + pat.size();
-  if (i < json.size() && json[i] != '"') {  // a number
-    const auto end = json.find_first_of(",\n}", i);
-    return json.substr(i, end - i);
-  }
-  std::string out;
-  for (++i; i < json.size() && json[i] != '"'; ++i) {
-    if (json[i] != '\\') {
-      out += json[i];
-      continue;
-    }
-    const char e = json[++i];
-    if (e == 'n')
-      out += '\n';
-    else if (e == 't')
-      out += '\t';
-    else if (e == 'r')
-      out += '\r';
-    else if (e == 'u') {
-      out += static_cast<char>(std::stoi(json.substr(i + 1, 4), nullptr, 16));
-      i += 4;
-    } else
-      out += e;
-  }
-  return out;
 }
 
 std::string slurp(const fs::path& p) {
@@ -92,13 +58,10 @@ std::string git_revision() {
   return rev.size() == 40 ? rev : "unknown";
 }
 
-std::string machine_json() {
+std::string machine_uname() {
   utsname u{};
-  std::string s = "unknown";
-  if (::uname(&u) == 0)
-    s = std::string(u.sysname) + " " + u.release + " " + u.version + " " + u.machine;
-  return "{\"uname\": " + json_str(s) +
-         ", \"nproc\": " + std::to_string(std::thread::hardware_concurrency()) + "}";
+  if (::uname(&u) != 0) return "unknown";
+  return std::string(u.sysname) + " " + u.release + " " + u.version + " " + u.machine;
 }
 
 std::string build_stamp() {

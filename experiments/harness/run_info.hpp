@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 /// \file What every sweep records and shows, shared by `vox run` (runner.cpp) and
-/// `vox conjecture`: meta.json fields (date, git revision, machine, build stamp), reading a
-/// field back, and the progress line.
+/// `vox conjecture`: meta.json fields (date, git revision, machine, build stamp; the file
+/// itself is sweep_dir.hpp's), files and shell helpers, and the progress line.
 
 #include <cstddef>
 #include <filesystem>
-#include <optional>
 #include <string>
 
 namespace vox::harness {
@@ -15,14 +14,11 @@ namespace vox::harness {
 std::string utc_date();
 /// `git rev-parse HEAD` of the source tree, or "unknown".
 std::string git_revision();
-/// {"uname": ..., "nproc": N} as a JSON object.
-std::string machine_json();
+/// `uname` of the machine: system, release, version, hardware ("unknown" on failure).
+std::string machine_uname();
 /// Identity of the running program (size and modification time of /proc/self/exe): changes
 /// whenever the binary is rebuilt, so results computed by an older build are never resumed.
 std::string build_stamp();
-/// The string value of a top-level key of a meta.json written one key per line (two spaces
-/// of indentation), unescaped. Empty optional when absent.
-std::optional<std::string> meta_field(const std::string& json, const std::string& key);
 /// Whole file as a string. \throws IoError naming the file.
 std::string slurp(const std::filesystem::path& p);
 /// Standard output of a shell command, trailing newlines removed ("" on failure).

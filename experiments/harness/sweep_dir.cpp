@@ -1,19 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sweep_dir.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <set>
+#include <thread>
+#include <utility>
 
 #include "build_info.hpp"
 #include "config.hpp"
 #include "run_info.hpp"
-#include "text_util.hpp"
 #include "vox/core/error.hpp"
 #include "vox/core/file.hpp"
 
 namespace vox::harness {
 
 namespace fs = std::filesystem;
-using cli::json_str;
 
 // --- shards ---------------------------------------------------------------------------------
 
@@ -25,6 +27,20 @@ std::string Shard::folder() const {
   return sharded() ? "shard-" + std::to_string(index) + "-of-" + std::to_string(count) : "";
 }
 
+std::optional<Shard> Shard::parse(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  auto number = [](const std::string& digits) -> std::optional<int> {
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return std::nullopt;
+    return std::stoi(digits);
+  };
+  const auto i = number(text.substr(0, slash)), n = number(text.substr(slash + 1));
+  if (!i || !n || *n < 1 || *i >= *n) return std::nullopt;
+  return Shard{*i, *n};
+}
+
 void Shard::check() const {
   if (count < 1 || index < 0 || index >= count)
     throw InvalidInput("--shard " + std::to_string(index) + "/" + std::to_string(count) +
@@ -34,24 +50,25 @@ void Shard::check() const {
 // --- meta.json ------------------------------------------------------------------------------
 
 std::string meta_json(const SweepMeta& m) {
-  std::string s = "{\n";
-  auto kv = [&](const std::string& k, const std::string& raw) {
-    s += "  " + json_str(k) + ": " + raw + ",\n";
-  };
-  kv("name", json_str(m.name));
-  kv("kind", json_str(m.kind));
-  kv("description", json_str(m.description));
-  kv("config_source", json_str(m.source));
-  kv("config_hash", json_str(hex64(fnv1a64(m.text))));
-  kv("cells", std::to_string(m.cells));
-  if (m.shard.sharded()) kv("shard", json_str(m.shard.label()));
-  kv("git_revision", json_str(git_revision()));
-  kv("build", json_str(build_stamp()));
-  kv("versions", VOX_HARNESS_VERSIONS_JSON);
-  kv("machine", machine_json());
-  kv("config", json_str(m.text));
-  s += "  \"date\": " + json_str(utc_date()) + "\n}\n";
-  return s;
+  nlohmann::ordered_json j;
+  j["name"] = m.name;
+  j["kind"] = m.kind;
+  j["description"] = m.description;
+  j["config_source"] = m.source;
+  j["config_hash"] = hex64(fnv1a64(m.text));
+  j["cells"] = m.cells;
+  if (m.shard.sharded()) j["shard"] = m.shard.label();
+  j["git_revision"] = git_revision();
+  j["build"] = build_stamp();
+  nlohmann::ordered_json versions = nlohmann::ordered_json::object();
+  for (const auto& [name, version] :
+       std::vector<std::pair<std::string, std::string>>{VOX_HARNESS_VERSIONS})
+    versions[name] = version;
+  j["versions"] = versions;
+  j["machine"] = {{"uname", machine_uname()}, {"nproc", std::thread::hardware_concurrency()}};
+  j["config"] = m.text;
+  j["date"] = utc_date();
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void write_meta(const fs::path& dir, const SweepMeta& meta) {
@@ -61,21 +78,31 @@ void write_meta(const fs::path& dir, const SweepMeta& meta) {
 std::optional<MetaRecord> read_meta(const fs::path& dir) {
   const fs::path f = dir / "meta.json";
   if (!fs::is_regular_file(f)) return std::nullopt;
-  const std::string text = slurp(f);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(slurp(f));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw IoError(f.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object()) throw IoError(f.string() + ": expected a JSON object");
+  auto str = [&](const char* key) -> std::optional<std::string> {
+    const auto it = j.find(key);
+    if (it == j.end()) return std::nullopt;
+    if (!it->is_string()) throw IoError(f.string() + ": " + key + ": expected a string");
+    return it->get<std::string>();
+  };
   MetaRecord r;
-  r.name = meta_field(text, "name");
-  r.kind = meta_field(text, "kind");
-  r.config = meta_field(text, "config");
-  r.config_source = meta_field(text, "config_source");
-  r.config_hash = meta_field(text, "config_hash");
-  r.shard = meta_field(text, "shard");
-  r.build = meta_field(text, "build");
-  if (const auto n = meta_field(text, "cells")) {
-    try {
-      r.cells = std::stoul(*n);
-    } catch (const std::logic_error&) {
-      throw IoError(f.string() + ": cells: expected a count, got '" + *n + "'");
-    }
+  r.name = str("name");
+  r.kind = str("kind");
+  r.config = str("config");
+  r.config_source = str("config_source");
+  r.config_hash = str("config_hash");
+  r.shard = str("shard");
+  r.build = str("build");
+  if (const auto it = j.find("cells"); it != j.end()) {
+    if (!it->is_number_unsigned())
+      throw IoError(f.string() + ": cells: expected a count, got " + it->dump());
+    r.cells = it->get<std::size_t>();
   }
   return r;
 }

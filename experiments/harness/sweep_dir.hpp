@@ -31,6 +31,11 @@ struct Shard {
   std::string label() const;
   /// "shard-I-of-N" (the default subfolder of a shard), "" for the whole sweep.
   std::string folder() const;
+  /// What `--shard` accepts (the error text of a bad value).
+  static constexpr const char* kSyntax = "expected I/N with 0 <= I < N (e.g. 0/4)";
+  /// The shard of `--shard I/N` ("0/4": decimal digits only, 0 <= I < N), empty when `text` is
+  /// not one: the one parser of the option of `vox run` and `vox conjecture`.
+  static std::optional<Shard> parse(const std::string& text);
   /// \throws InvalidInput "--shard I/N: expected I/N with 0 <= I < N" unless 0 <= I < N.
   void check() const;
 };

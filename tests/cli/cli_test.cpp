@@ -3,7 +3,9 @@
 // good input produces files that read back to what the library computes.
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include <nlohmann/json.hpp>
 
 #include <array>
 #include <cstdio>
@@ -199,10 +201,18 @@ TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
 TEST(CliCheck, ReportsEveryCheckAsJson) {
   const RunResult r = vox("check paper:two-cuboids --res 20 --json");
   ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("scene").is_string());
+  ASSERT_EQ(j.at("objects").size(), 2u);  // the two cuboids
+  std::string names;  // "name name ..."
+  for (const auto& c : j["objects"][0].at("checks")) {
+    names += c.at("name").get<std::string>() + " ";
+    EXPECT_TRUE(c.at("pass").is_boolean());
+    EXPECT_LE(c.at("failed").get<std::size_t>(), c.at("tested").get<std::size_t>());
+  }
   for (const char* name : {"o6_connected", "s26_touches_inside", "s6_touches_inside",
                            "separating(6)", "mr(26,6)", "mr(6,26)", "well_composed", "tunnels26"})
-    EXPECT_NE(r.out.find(name), std::string::npos) << name;
-  EXPECT_EQ(r.out.front(), '{');
+    EXPECT_NE(names.find(name), std::string::npos) << name;  // well_composed(O), (I)
 }
 
 TEST(CliCompare, JsonMetricsAreConsistentWithThePointFile) {
@@ -212,10 +222,12 @@ TEST(CliCompare, JsonMetricsAreConsistentWithThePointFile) {
                           (t / "m.json").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(t / "m.json");
-  std::stringstream js;
-  js << in.rdbuf();
-  for (const char* key : {"\"tp\"", "\"fp\"", "\"intrusions\"", "\"coverage\"", "\"gaps\""})
-    EXPECT_NE(js.str().find(key), std::string::npos) << key;
+  const nlohmann::json js = nlohmann::json::parse(in);
+  EXPECT_EQ(js.at("reference"), "cubes");
+  const nlohmann::json& m = js.at("metrics");
+  for (const char* key : {"tp", "fp", "intrusions", "coverage", "gaps"})
+    EXPECT_TRUE(m.contains(key)) << key;
+  EXPECT_TRUE(m.at("coverage").contains("median"));
   // The visible count in the metrics equals the count of state 3 in `vox visible`'s file.
   const RunResult v =
       vox("visible paper:two-spheres" + view + " -o '" + (t / "p.ply").string() + "'");
@@ -223,7 +235,7 @@ TEST(CliCompare, JsonMetricsAreConsistentWithThePointFile) {
   const PointsPly p = read_points_ply(t / "p.ply");
   std::size_t visible = 0;
   for (const auto& x : p.visibility) visible += x.state == PointState::Visible;
-  EXPECT_NE(js.str().find("\"visible\":" + std::to_string(visible)), std::string::npos) << js.str();
+  EXPECT_EQ(m.at("visible"), visible) << js.dump(2);
 }
 
 TEST(CliRender, PanelPngDecodesAndHasBothImages) {

@@ -6,8 +6,10 @@
 // merge to the unsharded result, and witness files are exactly what `vox visible` writes.
 
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -460,6 +462,11 @@ TEST(ConjectureSweep, BadConfigsNameTheFileAndTheKey) {
             std::string::npos);
   EXPECT_NE(msg("kind: conjecture\nnormals: true\nfamilies: [{family: ball}]\n").find("normals"),
             std::string::npos);
+  // Duplicate keys (yaml-cpp would keep the first silently), at the top and in a family.
+  EXPECT_EQ(msg("kind: conjecture\nseed: 1\nseed: 2\nfamilies: [{family: ball}]\n"),
+            "bad.yaml:3: seed: duplicate key (first at line 2)");
+  EXPECT_EQ(msg("kind: conjecture\nfamilies:\n  - {family: ball, count: 2, count: 3}\n"),
+            "bad.yaml:3: families[0].count: duplicate key (first at line 3)");
 }
 
 int run(const std::string& cmd) {
@@ -467,11 +474,47 @@ int run(const std::string& cmd) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-std::string json_string(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": \"");
-  if (at == std::string::npos) return "";
-  const auto b = at + key.size() + 5;
-  return json.substr(b, json.find('"', b) - b);
+TEST(ConjectureSweep, MetaJsonHasTheKeysOfVoxRun) {
+  const StudyConfig cfg = tiny_config("claimed");
+  TempDir d;
+  StudyOptions o;
+  o.progress = false;
+  o.out = d.path();
+  o.shard_index = 1, o.shard_count = 400;  // a shard of few shapes: no witness pass
+  run_study(cfg, o);
+  const nlohmann::json m = nlohmann::json::parse(slurp(d / "meta.json"));
+  for (const char* k : {"name", "kind", "description", "config_source", "config_hash", "cells",
+                        "shard", "git_revision", "build", "versions", "machine", "config", "date"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m["kind"], "conjecture");
+  EXPECT_EQ(m["cells"], shape_list(cfg).size());
+  EXPECT_EQ(m["shard"], "1/400");
+  EXPECT_EQ(m["config"], cfg.text);
+}
+
+TEST(ConjectureSweep, CliRejectsDuplicateKeysAndBadShards) {
+  TempDir d;
+  std::ofstream(d / "dup.yaml")
+      << "kind: conjecture\nname: dup\nname: dup2\nfamilies: [{family: ball}]\n";
+  std::ofstream(d / "ok.yaml") << "kind: conjecture\nname: ok\nfamilies: [{family: ball}]\n";
+  const std::string log = (d / "log").string();
+  EXPECT_EQ(run(std::string(VOX_CLI) + " conjecture " + (d / "dup.yaml").string() + " --out " +
+                (d / "out").string() + " --quiet > " + log + " 2>&1"),
+            1);
+  EXPECT_NE(slurp(log).find((d / "dup.yaml").string() + ":3: name: duplicate key"),
+            std::string::npos)
+      << slurp(log);
+  for (const char* bad : {"2/2", "x/2", "1", "-1/2", "0/0", "1/2/3"}) {
+    EXPECT_NE(run(std::string(VOX_CLI) + " conjecture " + (d / "ok.yaml").string() + " --shard " +
+                  bad + " --out " + (d / "out").string() + " --quiet > " + log + " 2>&1"),
+              0)
+        << bad;
+    const std::string err = slurp(log);
+    EXPECT_NE(err.find("--shard"), std::string::npos) << err;
+    EXPECT_NE(err.find(std::string("'") + bad + "'"), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;  // the error, the help hint
+  }
+  EXPECT_FALSE(fs::exists(d / "out"));
 }
 
 TEST(ConjectureWitness, FilesAreWhatVoxVisibleWrites) {
@@ -493,10 +536,21 @@ families:
   int checked = 0;
   for (const auto& e : fs::directory_iterator(d / "out" / "witnesses")) {
     const fs::path w = e.path();
-    const std::string json = slurp(w / "witness.json");
-    const std::string camera = json_string(json, "camera");
-    const std::string normals = json_string(json, "normals");
-    const std::string crit = json_string(json, "criterion");
+    const nlohmann::json json = nlohmann::json::parse(slurp(w / "witness.json"));
+    const std::string camera = json.at("camera"), normals = json.at("normals"),
+                      crit = json.at("criterion");
+    // The keys witness.json has always had, each of its type.
+    for (const char* k :
+         {"id", "scene", "camera", "criterion", "normals", "kind", "state6", "state26"})
+      EXPECT_TRUE(json.at(k).is_string()) << k;
+    for (const char* k : {"point", "point_world", "blocker6", "blocker26", "kept_hypotheses",
+                          "hypotheses", "recheck"})
+      EXPECT_TRUE(json.at(k).is_array()) << k;
+    for (const char* k : {"checks", "shrink", "source"}) EXPECT_TRUE(json.at(k).is_object()) << k;
+    EXPECT_EQ(json.at("border"), 6);
+    EXPECT_EQ(json.at("scene"), "scene.vol");
+    EXPECT_EQ(json.at("recheck").size(), 2u);
+    EXPECT_EQ(json.at("checks").at("objects"), json.at("objects"));
     ASSERT_FALSE(camera.empty());
     for (const char* rays : {"6", "26"}) {
       const std::string out = (d / (std::string("x") + rays + ".ply")).string();
@@ -509,16 +563,15 @@ families:
     }
     // The point's states in the two files differ as witness.json says.
     const PointsPly p6 = read_points_ply(w / "rays6.ply"), p26 = read_points_ply(w / "rays26.ply");
-    const auto at = json.find("\"point\": [");
-    ASSERT_NE(at, std::string::npos);
-    Coord p;
-    ASSERT_EQ(std::sscanf(json.c_str() + at, "\"point\": [%d, %d, %d]", &p.i, &p.j, &p.k), 3);
+    ASSERT_EQ(json.at("point").size(), 3u);
+    const Coord p{json["point"][0].get<int>(), json["point"][1].get<int>(),
+                  json["point"][2].get<int>()};
     bool found = false;
     for (std::size_t n = 0; n < p6.points.size(); ++n)
       if (p6.points.points[n] == p) {
         found = true;
         EXPECT_EQ(to_string(disagreement(p6.visibility[n], p26.visibility[n], p)),
-                  json_string(json, "kind"));
+                  json.at("kind").get<std::string>());
       }
     EXPECT_TRUE(found);
     EXPECT_TRUE(fs::is_regular_file(w / "ray.png"));

@@ -383,12 +383,13 @@ TEST(ConjectureFamilies, BadFamilyKeysNameTheFileLineAndKey) {
   has("{family: slab, occluder: disk}", "bad.yaml:3: occluder: only for");
   has("{family: slab, far: box}", "bad.yaml:3: far: only for");
   has("{family: box, aligned: true}", "bad.yaml:3: aligned: only for");
-  has("{family: occluder, aligned: maybe}", "bad.yaml:3: aligned: bad value");
+  has("{family: occluder, aligned: maybe}",
+      "bad.yaml:3: aligned: expected true or false, got 'maybe'");
   has("{family: occluder, occluder: plate}", "bad.yaml:3: occluder: unknown occluder 'plate'");
   has("{family: occluder, far: cone}", "bad.yaml:3: far: unknown far object 'cone'");
   has("{family: slab, thickness: [1, 0]}", "bad.yaml:3: thickness: 0 outside (0, 64]");
   has("{family: slab, thickness: []}", "bad.yaml:3: thickness: expected");
-  has("{family: slab, thickness: [1, x]}", "bad.yaml:3: thickness: bad value 'x'");
+  has("{family: slab, thickness: [1, x]}", "bad.yaml:3: thickness: expected a number, got 'x'");
   has("{family: slab, thickness: {from: 1, to: 6}}", "bad.yaml:3: thickness: expected");
   has("{family: slab, thickness: {from: 1, to: 6, step: 0}}", "thickness: step must be > 0");
   has("{family: slab, thickness: {from: 6, to: 1, step: 1}}", "thickness: expected from <= to");

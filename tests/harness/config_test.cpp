@@ -104,6 +104,17 @@ TEST(ConfigSchema, MissingOptionalMeshIsSkippedWithANote) {
   EXPECT_NE(c.notes[0].find("no/such.obj"), std::string::npos);
 }
 
+TEST(ConfigSchema, DuplicateKeyGivesKeyAndBothLines) {
+  EXPECT_ERROR(std::string(kBase) + "grid:\n  resolution: 32\n  resolution: 64\n",
+               "t.yaml:4: grid.resolution: ", "duplicate key (first at line 3)");
+  EXPECT_ERROR(std::string(kBase) + "scene: paper:two-cuboids\n",
+               "t.yaml:2: scene: ", "duplicate key (first at line 1)");
+  EXPECT_ERROR(std::string(kBase) +
+                   "cameras:\n  - {ortho: [0, 0, -1]}\n  - {persp: [0, 0, 3], "
+                   "fov: 30, fov: 40}\n",
+               "t.yaml:4: cameras[1].fov: ", "duplicate key");
+}
+
 TEST(ConfigSchema, YamlSyntaxErrorGivesLine) {
   EXPECT_ERROR(std::string(kBase) + "grid: {resolution: [32, 64\n", "t.yaml:", "yaml");
 }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -140,10 +141,18 @@ TEST_F(HarnessRun, EndToEndWritesEveryFile) {
   const std::string summary = slurp(out / "summary.md");
   EXPECT_NE(summary.find("| camera | criterion | rays | visible |"), std::string::npos) << summary;
   EXPECT_NE(summary.find("![grid](images/grid.png)"), std::string::npos);
-  const std::string meta = slurp(out / "meta.json");
-  for (const char* k : {"\"config_hash\"", "\"git_revision\"", "\"versions\"", "\"CGAL\"",
-                        "\"machine\"", "\"nproc\"", "\"date\"", "\"config\": \"name: tiny"})
-    EXPECT_NE(meta.find(k), std::string::npos) << k << "\n" << meta;
+  const nlohmann::json meta = nlohmann::json::parse(slurp(out / "meta.json"));
+  for (const char* k : {"name", "kind", "description", "config_source", "config_hash", "cells",
+                        "git_revision", "build", "versions", "machine", "config", "date"})
+    EXPECT_TRUE(meta.contains(k)) << k << "\n" << meta.dump(2);
+  EXPECT_FALSE(meta.contains("shard"));
+  EXPECT_EQ(meta["name"], "tiny");
+  EXPECT_EQ(meta["kind"], "experiment");
+  EXPECT_EQ(meta["cells"], 8);
+  EXPECT_EQ(meta["config"], kTiny);
+  EXPECT_TRUE(meta["versions"].contains("CGAL"));
+  EXPECT_TRUE(meta["versions"].contains("nlohmann_json"));
+  EXPECT_TRUE(meta["machine"]["nproc"].is_number());
 }
 
 TEST_F(HarnessRun, ResumeSkipsFinishedCellsAndKeepsFilesIdentical) {
@@ -245,9 +254,29 @@ TEST_F(HarnessRun, BadConfigFailsWithFileLineAndKey) {
   EXPECT_NE(r.err.find(cfg.string() + ":3: grid.resolution: must be in 1..4096"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(m_dir / "out"));
-  const Result s = vox("run " + write_config("t.yaml", kTiny).string() + " --shard 3/3");
-  EXPECT_EQ(s.status, 1);
-  EXPECT_NE(s.err.find("--shard"), std::string::npos) << s.err;
+}
+
+TEST_F(HarnessRun, DuplicateKeyFailsWithFileLineAndKey) {
+  const fs::path cfg = write_config(
+      "dup.yaml", "scene: paper:two-spheres\ngrid:\n  resolution: 12\n  resolution: 16\n");
+  const Result r = vox("run " + cfg.string() + " --out " + (m_dir / "out").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(cfg.string() + ":4: grid.resolution: duplicate key (first at line 3)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(m_dir / "out"));
+}
+
+TEST_F(HarnessRun, BadShardIsAUsageErrorNamingTheValue) {
+  const std::string cfg = write_config("t.yaml", kTiny).string();
+  for (const char* bad : {"3/3", "4/3", "0/0", "-1/3", "1", "a/3", "1/3/4", "1/", "/3", "1.5/3"}) {
+    const Result s = vox("run " + cfg + " --shard " + bad + " --out " + (m_dir / "out").string());
+    EXPECT_NE(s.status, 0) << bad;
+    EXPECT_NE(s.err.find("--shard"), std::string::npos) << s.err;
+    EXPECT_NE(s.err.find("expected I/N with 0 <= I < N"), std::string::npos) << s.err;
+    EXPECT_NE(s.err.find(std::string("'") + bad + "'"), std::string::npos) << s.err;
+  }
+  EXPECT_FALSE(fs::exists(m_dir / "out"));
 }
 
 }  // namespace

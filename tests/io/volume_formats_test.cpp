@@ -3,8 +3,10 @@
 // fixtures whose bytes are written out by hand (binvox's y-fastest order, NRRD, VTI), and
 // truncated / corrupted / oversized files that must fail with one line naming the file.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 #include <zlib.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -373,22 +375,50 @@ TEST(VolumeFormats, RawSidecarDefectsAreNamed) {
   TempDir dir;
   const Scene s = random_scene({3, 2, 2}, 2, 4);
   write_volume(dir / "r.raw", s);
-  const std::string side = slurp(dir / "r.raw.json");
-  auto with = [&](const std::string& from, const std::string& to) {
-    std::string t = side;
-    t.replace(t.find(from), from.size(), to);
-    write_bytes(dir / "r.raw.json", t);
+  const nlohmann::ordered_json side = nlohmann::ordered_json::parse(slurp(dir / "r.raw.json"));
+  EXPECT_EQ(side.at("format"), "libvox-raw");
+  EXPECT_EQ(side.at("dims"), nlohmann::json::array({3, 2, 2}));
+  EXPECT_EQ(side.at("type"), "uint8");
+  auto with = [&](const std::string& key, const nlohmann::ordered_json& value) {
+    nlohmann::ordered_json t = side;
+    t[key] = value;
+    write_bytes(dir / "r.raw.json", t.dump(2));
   };
-  with("\"uint8\"", "\"float32\"");
+  with("type", "float32");
   expect_clean_failure(dir / "r.raw", "type");
-  with("\"dims\"", "\"dimz\"");
+  {
+    nlohmann::ordered_json t = side;
+    t["dimz"] = t["dims"];
+    t.erase("dims");
+    write_bytes(dir / "r.raw.json", t.dump(2));
+  }
   expect_clean_failure(dir / "r.raw", "unknown key");
-  with("[3, 2, 2]", "[3, 2]");
+  with("dims", {3, 2});
   expect_clean_failure(dir / "r.raw", "dims");
-  with("{", "[");
+  with("dims", {3, 2.5, 2});
+  expect_clean_failure(dir / "r.raw", "dims");
+  with("voxel_size", -1);
+  expect_clean_failure(dir / "r.raw", "voxel_size");
+  with("origin", {0, "x", 0});
+  expect_clean_failure(dir / "r.raw", "origin");
+  write_bytes(dir / "r.raw.json", "[" + side.dump().substr(1));
   expect_clean_failure(dir / "r.raw", "JSON");
-  with("[3, 2, 2]", "[3, 2, 3]");
+  // Two equal keys (a JSON library keeps the last silently) and deep nesting are refused.
+  write_bytes(dir / "r.raw.json",
+              side.dump().substr(0, side.dump().size() - 1) + ",\n\"type\": \"uint16\"}");
+  expect_clean_failure(dir / "r.raw", "duplicate key 'type'");
+  write_bytes(dir / "r.raw.json",
+              "{\"dims\": " + std::string(50, '[') + std::string(50, ']') + "}");
+  expect_clean_failure(dir / "r.raw", "nested too deeply");
+  write_bytes(dir / "r.raw.json", "{\"dims\": [3, 2, 2], \"type\": \"uint8\"} trailing\n");
+  expect_clean_failure(dir / "r.raw", "JSON");
+  write_bytes(dir / "r.raw.json", "{\"dims\": [3, 2, 2], \"type\": \"uint8\", \"x\": \"\xff\n\"}");
+  expect_clean_failure(dir / "r.raw", "JSON");  // invalid UTF-8 and a newline: still one line
+  with("dims", {3, 2, 3});
   expect_clean_failure(dir / "r.raw", "truncated");
+  // Only dims and type are required.
+  write_bytes(dir / "r.raw.json", "{\"type\": \"uint8\", \"dims\": [3, 2, 2]}");
+  EXPECT_EQ(read_volume(dir / "r.raw").scene.spec().dims, (std::array<int, 3>{3, 2, 2}));
   fs::remove(dir / "r.raw.json");
   expect_clean_failure(dir / "r.raw", "r.raw.json");
 }

@@ -6,10 +6,13 @@
 //    "endian": "little"|"big", "order": "x-fastest", "origin": [x, y, z], "voxel_size": h,
 //    "labels": "object-id"|"class"}
 // Required: dims, type. Defaults: endian little, origin (0,0,0), voxel_size 1, labels
-// object-id. Unknown keys are an error (a typo must not pass silently).
+// object-id. Unknown keys are an error (a typo must not pass silently), and so are two equal
+// keys. Read and written with nlohmann::json.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <cmath>
-#include <map>
-#include <variant>
+#include <set>
 
 #include "io/io_util.hpp"
 #include "io/volume_formats.hpp"
@@ -18,194 +21,20 @@ namespace vox::detail {
 
 namespace {
 
-/// A JSON value of the sidecar: string, number, or array of numbers.
-struct JsonValue {
-  enum Kind { String, Number, Array, Other } kind = Other;
-  std::string text;
-  double number = 0;
-  std::vector<double> numbers;
-  bool numbers_only = true;
-};
+using Json = nlohmann::ordered_json;
 
-class JsonParser {
- public:
-  JsonParser(std::string_view t, const Reporter& fail) : m_t(t), m_fail(fail) {}
-
-  std::map<std::string, JsonValue> top_object() {
-    skip();
-    expect('{');
-    std::map<std::string, JsonValue> out;
-    skip();
-    if (peek() == '}') {
-      ++m_p;
-    } else {
-      while (true) {
-        skip();
-        const std::string key = string();
-        skip();
-        expect(':');
-        if (out.count(key)) m_fail.io("duplicate key \"" + key + "\"");
-        out[key] = value(1);
-        skip();
-        if (peek() == ',') {
-          ++m_p;
-          continue;
-        }
-        expect('}');
-        break;
-      }
-    }
-    skip();
-    if (m_p != m_t.size()) m_fail.io("unexpected text after the JSON object");
-    return out;
-  }
-
- private:
-  char peek() const { return m_p < m_t.size() ? m_t[m_p] : '\0'; }
-  void skip() {
-    while (m_p < m_t.size() &&
-           (m_t[m_p] == ' ' || m_t[m_p] == '\t' || m_t[m_p] == '\n' || m_t[m_p] == '\r'))
-      ++m_p;
-  }
-  void expect(char c) {
-    if (peek() != c || m_p >= m_t.size())
-      m_fail.io(std::string("malformed JSON: expected '") + c + "' at byte " + std::to_string(m_p));
-    ++m_p;
-  }
-  std::string string() {
-    expect('"');
-    std::string s;
-    while (true) {
-      if (m_p >= m_t.size()) m_fail.io("malformed JSON: unterminated string");
-      const char c = m_t[m_p++];
-      if (c == '"') return s;
-      if (static_cast<unsigned char>(c) < 0x20)
-        m_fail.io("malformed JSON: control byte in a string");
-      if (c != '\\') {
-        s += c;
-        continue;
-      }
-      if (m_p >= m_t.size()) m_fail.io("malformed JSON: unterminated string");
-      const char e = m_t[m_p++];
-      switch (e) {
-        case '"':
-          s += '"';
-          break;
-        case '\\':
-          s += '\\';
-          break;
-        case '/':
-          s += '/';
-          break;
-        case 'b':
-          s += '\b';
-          break;
-        case 'f':
-          s += '\f';
-          break;
-        case 'n':
-          s += '\n';
-          break;
-        case 'r':
-          s += '\r';
-          break;
-        case 't':
-          s += '\t';
-          break;
-        case 'u':
-          for (int k = 0; k < 4; ++k)
-            if (m_p >= m_t.size() || !std::isxdigit(static_cast<unsigned char>(m_t[m_p++])))
-              m_fail.io("malformed JSON: bad \\u escape");
-          s += '?';
-          break;
-        default:
-          m_fail.io("malformed JSON: bad escape");
-      }
-    }
-  }
-  double number() {
-    const std::size_t b = m_p;
-    while (m_p < m_t.size() &&
-           (std::isdigit(static_cast<unsigned char>(m_t[m_p])) || m_t[m_p] == '-' ||
-            m_t[m_p] == '+' || m_t[m_p] == '.' || m_t[m_p] == 'e' || m_t[m_p] == 'E'))
-      ++m_p;
-    double x = 0;
-    if (!parse_double(m_t.substr(b, m_p - b), x))
-      m_fail.io("malformed JSON number " + printable(m_t.substr(b, m_p - b)));
-    return x;
-  }
-  JsonValue value(int depth) {
-    if (depth > 8) m_fail.io("JSON nested too deeply");
-    skip();
-    JsonValue v;
-    const char c = peek();
-    if (c == '"') {
-      v.kind = JsonValue::String;
-      v.text = string();
-    } else if (c == '[') {
-      ++m_p;
-      v.kind = JsonValue::Array;
-      skip();
-      if (peek() == ']') {
-        ++m_p;
-        return v;
-      }
-      while (true) {
-        JsonValue e = value(depth + 1);
-        if (e.kind == JsonValue::Number)
-          v.numbers.push_back(e.number);
-        else
-          v.numbers_only = false;
-        if (v.numbers.size() > 64) m_fail.io("JSON array too long");
-        skip();
-        if (peek() == ',') {
-          ++m_p;
-          continue;
-        }
-        expect(']');
-        break;
-      }
-    } else if (c == '{') {
-      ++m_p;
-      skip();
-      if (peek() == '}') {
-        ++m_p;
-        return v;
-      }
-      while (true) {
-        skip();
-        string();
-        skip();
-        expect(':');
-        value(depth + 1);
-        skip();
-        if (peek() == ',') {
-          ++m_p;
-          continue;
-        }
-        expect('}');
-        break;
-      }
-    } else if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
-      v.kind = JsonValue::Number;
-      v.number = number();
-    } else {
-      for (const char* word : {"true", "false", "null"}) {
-        const std::string_view w(word);
-        if (m_t.substr(m_p, w.size()) == w) {
-          m_p += w.size();
-          return v;
-        }
-      }
-      m_fail.io("malformed JSON value at byte " + std::to_string(m_p));
-    }
-    return v;
-  }
-
-  std::string_view m_t;
-  const Reporter& m_fail;
-  std::size_t m_p = 0;
-};
+/// nlohmann's parse error without its "[json.exception.parse_error.N] " tag, printable, one
+/// line.
+std::string json_problem(const std::string& what) {
+  const auto tag = what.find("] ");
+  std::string s = what.rfind("[json.exception", 0) == 0 && tag != std::string::npos
+                      ? what.substr(tag + 2)
+                      : what;
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  if (s.size() > 160) s = s.substr(0, 157) + "...";
+  return s;
+}
 
 }  // namespace
 
@@ -213,17 +42,17 @@ std::string format_raw(const VoxelValues& v, std::string& sidecar, const Reporte
   (void)fail;
   const GridSpec& s = v.spec;
   const bool wide = max_value(v) > 255;
-  sidecar = "{\n  \"format\": \"libvox-raw\",\n  \"version\": 1,\n  \"dims\": [" +
-            std::to_string(s.dims[0]) + ", " + std::to_string(s.dims[1]) + ", " +
-            std::to_string(s.dims[2]) + "],\n  \"type\": \"" + (wide ? "uint16" : "uint8") +
-            "\",\n  \"endian\": \"little\",\n  \"order\": \"x-fastest\",\n  \"origin\": [";
-  for (int a = 0; a < 3; ++a) {
-    if (a) sidecar += ", ";
-    append_double(sidecar, s.origin[a]);
-  }
-  sidecar += "],\n  \"voxel_size\": ";
-  append_double(sidecar, s.h);
-  sidecar += std::string(",\n  \"labels\": \"") + labels_name(v.labels) + "\"\n}\n";
+  Json j;
+  j["format"] = "libvox-raw";
+  j["version"] = 1;
+  j["dims"] = {s.dims[0], s.dims[1], s.dims[2]};
+  j["type"] = wide ? "uint16" : "uint8";
+  j["endian"] = "little";
+  j["order"] = "x-fastest";
+  j["origin"] = {s.origin[0], s.origin[1], s.origin[2]};
+  j["voxel_size"] = s.h;
+  j["labels"] = labels_name(v.labels);
+  sidecar = j.dump(2) + "\n";
   std::string bytes;
   bytes.reserve(v.values.size() * (wide ? 2 : 1));
   for (std::uint16_t x : v.values) {
@@ -237,36 +66,55 @@ std::string format_raw(const VoxelValues& v, std::string& sidecar, const Reporte
 
 VoxelValues parse_raw(std::string_view data, std::string_view sidecar, const Reporter& fail) {
   auto bad = [&](const std::string& what) { fail.io("header (.raw.json): " + what); };
-  std::map<std::string, JsonValue> j;
+  // The parser keeps the last of two equal keys and nests without bound: the callback sees
+  // each top-level key and each nesting, and stops both.
+  std::string problem;
+  std::set<std::string> keys;
+  const Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    if (!problem.empty()) return false;
+    if ((event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start) &&
+        depth > 8)
+      problem = "JSON nested too deeply";
+    else if (event == Json::parse_event_t::key && depth == 1 &&
+             !keys.insert(parsed.get<std::string>()).second)
+      problem = "duplicate key " + printable(parsed.get<std::string>());
+    return problem.empty();
+  };
+  Json j;
   try {
-    j = JsonParser(sidecar, fail).top_object();
-  } catch (const IoError& e) {
-    const std::string m = e.what();
-    bad(m.substr(std::min(m.size(), fail.path.string().size() + 2)));
+    j = Json::parse(sidecar.begin(), sidecar.end(), check);
+  } catch (const Json::exception& e) {
+    bad("malformed JSON: " + json_problem(e.what()));
   }
-  for (const auto& [k, v] : j)
+  if (!problem.empty()) bad(problem);
+  if (!j.is_object()) bad("malformed JSON: expected an object");
+  for (const auto& [k, v] : j.items())
     if (k != "format" && k != "version" && k != "dims" && k != "type" && k != "endian" &&
         k != "order" && k != "origin" && k != "voxel_size" && k != "labels")
-      bad("unknown key \"" + k + "\"");
+      bad("unknown key " + printable(k));
   auto str = [&](const char* k, const char* dflt) -> std::string {
-    if (!j.count(k)) {
+    if (!j.contains(k)) {
       if (!dflt) bad(std::string("missing key \"") + k + "\"");
       return dflt;
     }
-    if (j[k].kind != JsonValue::String) bad(std::string("\"") + k + "\" must be a string");
-    return j[k].text;
+    if (!j[k].is_string()) bad(std::string("\"") + k + "\" must be a string");
+    return j[k].get<std::string>();
   };
   auto vec3 = [&](const char* k, double out[3]) {
-    const JsonValue& v = j[k];
-    if (v.kind != JsonValue::Array || !v.numbers_only || v.numbers.size() != 3)
+    const Json& v = j[k];
+    if (!v.is_array() || v.size() != 3 ||
+        !std::all_of(v.begin(), v.end(), [](const Json& x) { return x.is_number(); }))
       bad(std::string("\"") + k + "\" must be an array of three numbers");
-    for (int a = 0; a < 3; ++a) out[a] = v.numbers[a];
+    for (int a = 0; a < 3; ++a) {
+      out[a] = v[a].get<double>();
+      if (!std::isfinite(out[a])) bad(std::string("\"") + k + "\" must be finite numbers");
+    }
   };
   if (str("format", "libvox-raw") != "libvox-raw") bad("\"format\" must be \"libvox-raw\"");
-  if (j.count("version") && (j["version"].kind != JsonValue::Number || j["version"].number != 1))
+  if (j.contains("version") && (!j["version"].is_number() || j["version"].get<double>() != 1))
     bad("unsupported \"version\" (expected 1)");
   if (str("order", "x-fastest") != "x-fastest") bad("\"order\" must be \"x-fastest\"");
-  if (!j.count("dims")) bad("missing key \"dims\"");
+  if (!j.contains("dims")) bad("missing key \"dims\"");
   double d[3];
   vec3("dims", d);
   std::array<std::int64_t, 3> dims{};
@@ -290,15 +138,16 @@ VoxelValues parse_raw(std::string_view data, std::string_view sidecar, const Rep
   if (!parse_labels_name(str("labels", "object-id"), out.labels))
     bad("\"labels\" must be \"object-id\" or \"class\"");
   for (int a = 0; a < 3; ++a) out.spec.dims[a] = static_cast<int>(dims[a]);
-  if (j.count("origin")) {
+  if (j.contains("origin")) {
     double o[3];
     vec3("origin", o);
     out.spec.origin = Vec3(o[0], o[1], o[2]);
   }
-  if (j.count("voxel_size")) {
-    if (j["voxel_size"].kind != JsonValue::Number || !(j["voxel_size"].number > 0))
+  if (j.contains("voxel_size")) {
+    const Json& h = j["voxel_size"];
+    if (!h.is_number() || !(h.get<double>() > 0) || !std::isfinite(h.get<double>()))
       bad("\"voxel_size\" must be a positive number");
-    out.spec.h = j["voxel_size"].number;
+    out.spec.h = h.get<double>();
   }
   const std::uint64_t nbytes = total * static_cast<std::uint64_t>(bytes);
   if (data.size() < nbytes)
