@@ -3,8 +3,8 @@
 // classify(to_scene(packed)): every field of every check, on random scenes (blobs, objects
 // touching each other and the grid border, hollow shells with cavities, thin plates, tunnels,
 // noise) with rows around one and two 64-bit words, both borders, 1 and 2 threads, and on
-// shared meshes voxelized with voxelize_scene_packed. The dense form is itself checked against
-// brute-force oracles in checks_test.cpp.
+// shared meshes voxelized with voxelize_scene<PackedScene>. The dense form is itself checked
+// against brute-force oracles in checks_test.cpp.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -329,7 +329,7 @@ TEST(PackedChecks, EqualDenseOnSharedMeshes) {
     if (!std::filesystem::exists(p)) continue;
     const std::vector<SceneInput> in{{c.file, read_mesh(p)}};
     const GridSpec spec = fit_grid(bounds(in), {.resolution = c.res});
-    const PackedScene packed = voxelize_scene_packed(in, spec);
+    const PackedScene packed = voxelize_scene<PackedScene>(in, spec).scene;
     for (Border b : {Border::Six, Border::TwentySix})
       expect_packed_equals_dense(packed, b, 8, std::string(c.file));
   }
