@@ -238,6 +238,18 @@ ViewRuns run_view(const ClassifiedScene& scene, const SurfacePoints& points,
   return r;
 }
 
+ViewRuns run_view(const LoadedScene& scene, const std::vector<Vec3>& normals, const Camera& camera,
+                  const Criterion& criterion) {
+  VisibilityOptions o;
+  o.criterion = criterion;
+  ViewRuns r;
+  o.rays.model = RayModel::Six;
+  r.six = scene.visibility(normals, camera, o);
+  o.rays.model = RayModel::TwentySix;
+  r.twentysix = scene.visibility(normals, camera, o);
+  return r;
+}
+
 // --- shrinking ------------------------------------------------------------------------------
 
 namespace {

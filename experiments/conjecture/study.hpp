@@ -12,6 +12,7 @@
 #include "vox/camera/camera.hpp"
 #include "vox/core/scene.hpp"
 #include "vox/normals/normals.hpp"
+#include "vox/scene/load.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
 
@@ -91,6 +92,10 @@ struct ViewRuns {
 };
 ViewRuns run_view(const ClassifiedScene& scene, const SurfacePoints& points,
                   const std::vector<Vec3>& normals, const Camera& camera,
+                  const Criterion& criterion = {});
+/// The same on a loaded scene (its points; the visibility structure is built once and shared
+/// by every view of the scene).
+ViewRuns run_view(const LoadedScene& scene, const std::vector<Vec3>& normals, const Camera& camera,
                   const Criterion& criterion = {});
 
 // --- shrinking ------------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include "vox/core/file.hpp"
 #include "vox/exact/exact.hpp"
 #include "vox/io/volume.hpp"
+#include "vox/scene/reference.hpp"
 
 // The harness's CSV table and sweep folder (shards, meta.json, resume, merge checks).
 #include "../harness/report.hpp"
@@ -417,10 +418,11 @@ std::vector<std::string> save_witness(const StudyConfig& cfg, const fs::path& ou
   fs::create_directories(dir);
   write_vol(dir / "scene.vol", w.scene);
   // Decide the shrunk witness again (what the files must show).
-  const ClassifiedScene cs = classify(w.scene, Border::Six);
-  const SurfacePoints pts = surface_points(cs);
-  const std::vector<Vec3> normals = estimate_normals(cs, pts, cfg.normals);
-  const ViewRuns runs = run_view(cs, pts, normals, cam, cfg.criterion);
+  const LoadedScene ls = load_scene(w.scene, SceneGeometry{});
+  const ClassifiedScene& cs = ls.dense();
+  const SurfacePoints& pts = ls.points();
+  const std::vector<Vec3> normals = ls.normals(cfg.normals);
+  const ViewRuns runs = run_view(ls, normals, cam, cfg.criterion);
   const VisibilityIndex index(cs, pts, false);
   const std::int32_t pi = index.find(cs.spec().linear(w.point));
   if (pi < 0) throw InvalidInput("witness " + id + ": the point is no surface point");
@@ -519,24 +521,28 @@ ShapeRows process_shape(const StudyConfig& cfg, std::size_t order, const ShapeSp
     out.shape = shape_row("empty", nullptr, "", 0);
     return out;
   }
-  const ClassifiedScene cs = classify(shape.scene, Border::Six);
+  // Through the scene layer: a generated voxel scene, kept dense (the topology checks and
+  // the cube reference read the dense form; the visibility structure is shared by the views).
+  const LoadedScene ls = load_scene(shape.scene, shape.geometry.value_or(SceneGeometry{}));
+  const ClassifiedScene& cs = ls.dense();
   const Topology topo = topology(cs);
   const std::string hyps = hypotheses_of(topo);
-  const SurfacePoints pts = surface_points(cs);
-  const std::vector<Vec3> normals = estimate_normals(cs, pts, cfg.normals);
-  std::unique_ptr<MeshReference> mref;
+  const SurfacePoints& pts = ls.points();
+  const std::vector<Vec3> normals = ls.normals(cfg.normals);
+  const ExactReference cubes(ls, ReferenceKind::Cubes);
+  std::optional<ExactReference> mref;
   // The mesh reference needs the objects to be the whole solids (no dropped 6-component).
   if (cfg.mesh_reference && shape.geometry && shape.dropped_voxels == 0)
-    mref = std::make_unique<MeshReference>(
-        *shape.geometry, MeshReferenceOptions{.primitive_detail = cfg.mesh_detail});
+    mref.emplace(ls, ReferenceKind::Mesh,
+                 MeshReferenceOptions{.primitive_detail = cfg.mesh_detail});
   const std::vector<Camera> views = shape_views(cfg, spec);
   auto z = [](std::size_t v) { return std::to_string(v); };
   for (std::size_t vi = 0; vi < views.size(); ++vi) {
     const Camera& cam = views[vi];
-    const ViewRuns runs = run_view(cs, pts, normals, cam, cfg.criterion);
-    const std::vector<std::uint8_t> ex_c = cube_visible(cs, pts, cam);
+    const ViewRuns runs = run_view(ls, normals, cam, cfg.criterion);
+    const std::vector<std::uint8_t> ex_c = cubes.visible(cam);
     std::vector<std::uint8_t> ex_m;
-    if (mref) ex_m = mref->exact_visible(cs, pts, cam);
+    if (mref) ex_m = mref->visible(cam);
     std::size_t tested = 0, vis6 = 0, vis26 = 0, steps6 = 0, steps26 = 0;
     std::size_t fs_inside = 0, fs_inside_c = 0, fs_inside_m = 0, ti_other = 0;
     std::array<std::size_t, kKinds> count{}, possible{}, cubes_vis{}, mesh_vis{};
