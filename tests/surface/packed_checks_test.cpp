@@ -16,7 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "surface/surface_oracles.hpp"
+#include "support/shared_meshes.hpp"
+#include "support/surface_oracles.hpp"
 #include "vox/core/error.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/surface/surface.hpp"
@@ -316,8 +317,9 @@ TEST(PackedChecks, ThrowsLikeTheDenseForm) {
 }
 
 TEST(PackedChecks, EqualDenseOnSharedMeshes) {
+  if (!test::have_shared_meshes())
+    GTEST_SKIP() << "shared meshes not found at " << VOX_SHARED_MESHES;
   const std::filesystem::path dir = VOX_SHARED_MESHES;
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "shared meshes not found at " << dir;
   struct Case {
     const char* file;
     int res;
