@@ -113,7 +113,7 @@ Runner add_compare(CLI::App& app) {
     if (!json->empty()) {
       nlohmann::ordered_json js;
       js["scene"] = ls.description();
-      js["camera"] = r.camera->option_syntax();
+      js["camera"] = camera_option(*r.camera);
       js["criterion"] = r.criterion.name();
       js["rays"] = to_string(r.rays);
       js["normals"] = r.normal_spec.name();

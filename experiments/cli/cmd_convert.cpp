@@ -98,7 +98,7 @@ Runner add_export(CLI::App& app) {
     } else if (*colour == "state") {
       const ViewResult r = compute_view(ls, *view);
       print_view_summary(r);
-      o.comments.push_back({"camera", r.camera->option_syntax()});
+      o.comments.push_back({"camera", camera_option(*r.camera)});
       o.comments.push_back({"criterion", r.criterion.name()});
       o.comments.push_back({"rays", to_string(r.rays)});
       o.comments.push_back({"normals", r.normal_spec.name()});

@@ -135,7 +135,7 @@ std::string data_json(const PageData& d) {
                      {"look", vec_json(d.spec.index(d.camera->look_at()))}};
     else
       j["camera"] = {{"kind", "ortho"}, {"dir", vec_json(d.camera->forward())}};
-    j["camera_option"] = d.camera->option_syntax();
+    j["camera_option"] = camera_option(*d.camera);
   }
   j["objects"] = Json::array();
   for (const auto& [id, name] : d.objects) j["objects"].push_back({{"id", id}, {"name", name}});
@@ -365,7 +365,7 @@ Runner add_view(CLI::App& app) {
       print_view_summary(r);
       PageData d;
       d.title = ls.description();
-      d.description = r.camera->option_syntax() + ", criterion " + r.criterion.name() + ", rays " +
+      d.description = camera_option(*r.camera) + ", criterion " + r.criterion.name() + ", rays " +
                       to_string(r.rays) + ", normals " + r.normal_spec.name();
       d.spec = ls.spec();
       d.camera = r.camera.get();

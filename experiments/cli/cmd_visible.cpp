@@ -35,11 +35,11 @@ void ViewArgs::add_to(CLI::App& app) {
 }
 
 Camera ViewArgs::camera(const GridSpec& spec) const {
-  if (!ortho.empty()) return Camera::parse_ortho(ortho);
+  if (!ortho.empty()) return parse_camera_option("--ortho", ortho);
   if (!persp.empty()) {
     const Vec3 centre = spec.world(
         Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1), 0.5 * (spec.dims[2] - 1)));
-    return Camera::parse_persp(persp, centre);
+    return parse_camera_option("--persp", persp, centre);
   }
   throw InvalidInput("a camera is required: --ortho DX,DY,DZ or --persp EX,EY,EZ[,...]");
 }
@@ -73,7 +73,7 @@ void print_view_summary(const ViewResult& r) {
     if (p.state != PointState::BackFacing) ++rays;
     steps += static_cast<std::size_t>(p.steps);
   }
-  std::printf("camera %s, criterion %s, rays %s, normals %s\n", r.camera->option_syntax().c_str(),
+  std::printf("camera %s, criterion %s, rays %s, normals %s\n", camera_option(*r.camera).c_str(),
               r.criterion.name().c_str(), to_string(r.rays).c_str(), r.normal_spec.name().c_str());
   std::printf(
       "surface points %zu: visible %zu, occluded by inside %zu, occluded by surface %zu, "
@@ -93,7 +93,7 @@ PointsPly to_ply(const LoadedScene& ls, const ViewResult& r) {
   d.normals = r.normals;
   d.visibility = r.visibility;
   d.comments = {
-      {"scene", ls.description()},       {"camera", r.camera->option_syntax()},
+      {"scene", ls.description()},       {"camera", camera_option(*r.camera)},
       {"criterion", r.criterion.name()}, {"rays", to_string(r.rays)},
       {"normals", r.normal_spec.name()}, {"border", std::to_string(static_cast<int>(ls.border()))}};
   return d;

@@ -2,6 +2,7 @@
 #pragma once
 #include <memory>
 
+#include "camera_option.hpp"
 #include "common.hpp"
 #include "vox/io/points.hpp"
 #include "vox/visibility/visibility.hpp"

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "camera_option.hpp"
 #include "sweep.hpp"
 
 #include <nlohmann/json.hpp>
@@ -435,7 +436,7 @@ std::vector<std::string> save_witness(const StudyConfig& cfg, const fs::path& ou
   for (const auto& [k, v] : check_list(topo)) checks[k] = std::stoull(v);
   std::string kept;  // the witnesses.csv cell
   for (const auto& h : w.hypotheses) kept += std::string(kept.empty() ? "" : " ") + h;
-  const std::string camera = cam.option_syntax();
+  const std::string camera = camera_option(cam);
   const std::string nname = cfg.normals.name();
   const Vec3 pw = cs.spec().world(w.point);
   std::size_t voxels = 0;
@@ -575,7 +576,7 @@ ShapeRows process_shape(const StudyConfig& cfg, std::size_t order, const ShapeSp
       // The rare kinds are listed point by point; the frequent ones (first_step and
       // grazing_surface, thousands per hypothesis) only per case, with their first point.
       if (k == Kind::ThroughInside || k == Kind::Blocked26)
-        out.dis.push_back({ord, id, hyps, z(vi), cam.option_syntax(), to_string(k), z(p.i), z(p.j),
+        out.dis.push_back({ord, id, hyps, z(vi), camera_option(cam), to_string(k), z(p.i), z(p.j),
                            z(p.k), vox::to_string(a.state), coord_cell(a.blocker),
                            vox::to_string(b.state), coord_cell(b.blocker), xc ? "1" : "0",
                            mref ? (xm ? "1" : "0") : ""});
@@ -586,7 +587,7 @@ ShapeRows process_shape(const StudyConfig& cfg, std::size_t order, const ShapeSp
                                     res,
                                     hyps,
                                     z(vi),
-                                    cam.option_syntax(),
+                                    camera_option(cam),
                                     cam.is_perspective() ? "persp" : "ortho",
                                     z(pts.size()),
                                     z(tested),

@@ -86,7 +86,9 @@ TEST(SceneLoad, NormalsVisibilityAndChecksAgreeAcrossStorage) {
     VisibilityOptions o;
     o.rays = parse_ray_options(rays);
     const Camera cam = Camera::orthographic(Vec3(0.3, -0.5, -1));
-    const auto ref = compute_visibility_reference(d.dense(), d.points(), normals, cam, o);
+    VisibilityOptions plain = o;
+    plain.reference = true;  // the plain walk
+    const auto ref = compute_visibility(d.dense(), d.points(), normals, cam, plain);
     for (const LoadedScene* s : {&p, &d}) {
       const auto v = s->visibility(normals, cam, o);
       ASSERT_EQ(v.size(), ref.size());
