@@ -96,7 +96,7 @@ void compare_pipelines(const std::vector<SceneInput>& inputs, int res, const std
       for (std::size_t n = 0; n < want.size(); ++n)
         diffs += got[n].state != want[n].state || !(got[n].blocker == want[n].blocker) ||
                  got[n].steps != want[n].steps;
-      EXPECT_EQ(diffs, 0u) << cam.option_syntax() << " rays " << static_cast<int>(model);
+      EXPECT_EQ(diffs, 0u) << to_string(cam) << " rays " << static_cast<int>(model);
     }
   }
 }
