@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "vox/exact/exact.hpp"
+#include "vox/normals/normals.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/surface/surface.hpp"
 #include "vox/visibility/visibility.hpp"
