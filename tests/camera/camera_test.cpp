@@ -162,17 +162,6 @@ TEST(Camera, ParseErrorsNameTheText) {
   }
 }
 
-TEST(Camera, DeprecatedOptionMembersKeepTheCommandLineText) {
-  // The text committed result files record; removed with the members once callers switch.
-  const Camera o = Camera::orthographic(Vec3(0.1, 0.2, -0.3), Vec3(0, 1, 0));
-  EXPECT_EQ(o.option_syntax(), "--ortho 0.1,0.2,-0.3,0,1,0");
-  EXPECT_EQ(Camera::parse_ortho("0.1,0.2,-0.3,0,1,0"), o);
-  const Camera p = Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5), Vec3(0, 1, 0), 40);
-  EXPECT_EQ(p.option_syntax(), "--persp 0.5,0.5,3,0.5,0.5,0.5,0,1,0,40");
-  EXPECT_EQ(Camera::parse_persp("0.5,0.5,3", Vec3(0.5, 0.5, 0.5)),
-            Camera::perspective(Vec3(0.5, 0.5, 3), Vec3(0.5, 0.5, 0.5)));
-}
-
 TEST(Camera, FactoriesRejectBadInput) {
   EXPECT_THROW(Camera::orthographic(Vec3::Zero()), InvalidInput);
   EXPECT_THROW(Camera::orthographic(Vec3(NAN, 0, 1)), InvalidInput);

@@ -257,10 +257,6 @@ TEST(FastVisibility, ReferenceOptionOnlyOnAClassifiedScene) {
   opt.reference = false;
   int failures = 0;
   expect_same(ref, compute_visibility(accel, c.points, c.normals, cam, opt), "accel", failures);
-  // The deprecated name is the option (removed once its last callers have switched).
-  opt.reference = false;
-  expect_same(ref, compute_visibility_reference(c.scene, c.points, c.normals, cam, opt),
-              "compute_visibility_reference", failures);
 }
 
 TEST(FastVisibility, AccelLabelsAndPointIndexMatchTheScene) {

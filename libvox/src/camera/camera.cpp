@@ -188,19 +188,4 @@ Camera parse_camera(const std::string& text, const Vec3& default_look_at) {
   ctx.fail("expected ortho:DX,DY,DZ[,UX,UY,UZ] or persp:EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]]");
 }
 
-// Deprecated members (see camera.hpp): the command-line forms "--ortho V" / "--persp V".
-std::string Camera::option_syntax() const {
-  std::string s = to_string(*this);
-  s[s.find(':')] = ' ';
-  return "--" + s;
-}
-
-Camera Camera::parse_ortho(const std::string& value) {
-  return parse_camera("ortho:" + value);
-}
-
-Camera Camera::parse_persp(const std::string& value, const Vec3& default_look_at) {
-  return parse_camera("persp:" + value, default_look_at);
-}
-
 }  // namespace vox

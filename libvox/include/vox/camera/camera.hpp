@@ -52,13 +52,6 @@ class Camera {
   bool is_front_facing(const Vec3& p_ws, const Vec3& normal) const {
     return normal.dot(to_viewer(p_ws)) > 0.0;
   }
-  /// Deprecated (the command-line syntax moved out of the library): use
-  /// camera_option(camera) / parse_camera_option (experiments/harness/camera_option.hpp),
-  /// or to_string(camera) / parse_camera. Removed once the front ends have switched.
-  std::string option_syntax() const;
-  static Camera parse_ortho(const std::string& value);
-  static Camera parse_persp(const std::string& value, const Vec3& default_look_at);
-
   /// Same kind and same construction arguments (hence same basis).
   bool operator==(const Camera&) const = default;
 

@@ -8,7 +8,6 @@
 #include <cstdint>
 #include <map>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "vox/core/packed.hpp"
@@ -30,12 +29,6 @@ struct ClassifyOptions {
 /// Linear in the voxels. \throws InvalidInput for a border other than 6/26.
 ClassifiedScene classify(Scene scene, Border border = Border::Six,
                          const ClassifyOptions& options = {});
-
-/// Deprecated: classify(scene, border, {.reference = true}). Removed once its last callers
-/// (experiments/bench/bench_surface.cpp) have switched.
-inline ClassifiedScene classify_reference(Scene scene, Border border = Border::Six) {
-  return classify(std::move(scene), border, {.reference = true});
-}
 
 /// classify for a packed scene: the same labels (label(v) = classify(to_scene(scene)).labels[v])
 /// in 2 bits per voxel. Word-parallel: a row's inside bits are the AND of the x-eroded rows of

@@ -66,17 +66,6 @@ std::vector<PointVisibility> compute_visibility(const ClassifiedScene& scene,
                                                 const Camera& camera,
                                                 const VisibilityOptions& options);
 
-/// Deprecated: compute_visibility with options.reference = true. Removed once its last callers
-/// (tests/scene/load_test.cpp) have switched.
-inline std::vector<PointVisibility> compute_visibility_reference(const ClassifiedScene& scene,
-                                                                 const SurfacePoints& points,
-                                                                 const std::vector<Vec3>& normals,
-                                                                 const Camera& camera,
-                                                                 VisibilityOptions options) {
-  options.reference = true;
-  return compute_visibility(scene, points, normals, camera, options);
-}
-
 struct VisibilityAccelOptions {
   /// Also build the 26-dilated occupancy that RayModel::Mixed needs (1 byte per voxel, dense:
   /// avoid at 2048^3; 26 and 6 rays need nothing per voxel).
