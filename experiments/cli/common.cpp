@@ -42,19 +42,12 @@ LoadOptions SceneArgs::options() const {
   LoadOptions o;
   o.resolution = resolution;
   o.voxel_size = voxel_size;
-  o.components = parse_components(components);
+  o.components = parse_component_policy(components);
   o.mesh.allow_open = allow_open;
   o.mesh.allow_self_intersections = allow_self_intersections;
-  o.border = border == 26 ? Border::TwentySix : Border::Six;
+  o.border = parse_border(std::to_string(border));
   o.storage = parse_storage(storage);
   return o;
-}
-
-ComponentPolicy parse_components(const std::string& s) {
-  if (s == "keep-all") return ComponentPolicy::KeepAll;
-  if (s == "keep-largest") return ComponentPolicy::KeepLargest;
-  if (s == "fail") return ComponentPolicy::Fail;
-  throw InvalidInput("unknown component policy '" + s + "'");
 }
 
 LoadedScene load_scene(const SceneArgs& args, bool print_notes) {

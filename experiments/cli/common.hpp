@@ -35,8 +35,6 @@ using vox::LoadedScene;
 /// \throws vox::Error with a one-line message naming the file.
 LoadedScene load_scene(const SceneArgs& args, bool print_notes = true);
 
-ComponentPolicy parse_components(const std::string& s);
-
 /// With --stats: one line per stage (time, peak resident memory) and the total.
 void print_stats(const SceneArgs& args, const LoadedScene& ls);
 
