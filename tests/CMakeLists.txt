@@ -34,6 +34,11 @@ foreach(dir ${VOX_TEST_DIRS})
   endif()
 endforeach()
 
+# PackedChecks.ComparisonsAreNotVacuous counts the failures the other PackedChecks tests
+# compared, so it needs them in the same process (CTest runs each discovered test alone, where
+# it skips): run the whole suite once more as one test.
+add_test(NAME surface.PackedChecksTogether COMMAND test_surface --gtest_filter=PackedChecks.*)
+
 # Script tests (Python, standard library only).
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
