@@ -42,8 +42,15 @@ TEST(YamlUtil, EqualKeysInDifferentMappingsAndAliasesAreFine) {
   // Nested aliases: 2^30 paths, each collection walked once.
   std::string text = "l0: &l0 [1, 2]\n";
   for (int i = 1; i <= 30; ++i)
-    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [*l" + std::to_string(i - 1) +
-            ", *l" + std::to_string(i - 1) + "]\n";
+    text.append("l")
+        .append(std::to_string(i))
+        .append(": &l")
+        .append(std::to_string(i))
+        .append(" [*l")
+        .append(std::to_string(i - 1))
+        .append(", *l")
+        .append(std::to_string(i - 1))
+        .append("]\n");
   EXPECT_TRUE(yaml::load(text, "d.yaml").IsMap());
   // A duplicate inside an anchored mapping is found where it is written.
   EXPECT_EQ(load_error("base: &b {x: 1, x: 2}\nuse: *b\n"),

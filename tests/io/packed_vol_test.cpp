@@ -24,9 +24,11 @@ TEST(PackedVol, ByteIdenticalToTheDenseWriter) {
     std::vector<SceneInput> in;
     const int balls = 1 + trial % 4;
     for (int b = 0; b < balls; ++b) {
-      const Vec3 c = spec.world(Vec3(u(rng) * spec.dims[0], u(rng) * spec.dims[1],
-                                     u(rng) * spec.dims[2]));
-      in.push_back({"b" + std::to_string(b), make_ball(c, r(rng) * spec.dims[1] * spec.h)});
+      const Vec3 c =
+          spec.world(Vec3(u(rng) * spec.dims[0], u(rng) * spec.dims[1], u(rng) * spec.dims[2]));
+      std::string name = "b";
+      name.append(std::to_string(b));
+      in.push_back({name, make_ball(c, r(rng) * spec.dims[1] * spec.h)});
     }
     Voxelized<PackedScene> p;
     try {
