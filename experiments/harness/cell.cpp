@@ -31,8 +31,8 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
   row.set("objects", num(st.loaded.objects().size()));
   row.set("surface_points", num(st.points().size()));
   row.set("inside_points", num(st.loaded.inside_count()));
-  row.set("time_voxelize", secs(st.t_voxelize));
-  row.set("time_classify", secs(st.t_classify));
+  row.set("time_voxelize", secs(st.loaded.seconds("voxelize")));
+  row.set("time_classify", secs(st.loaded.seconds("classify") + st.loaded.seconds("points")));
 
   const NormalsEntry& ne = normals_of(st, cell.get("normals"));
   row.set("time_normals", secs(ne.seconds));

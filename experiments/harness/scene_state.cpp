@@ -72,10 +72,6 @@ std::unique_ptr<SceneState> build_scene(const Config& cfg, const Cell& cell) {
     if (!o.resolution && !(o.voxel_size > 0)) o.resolution = 64;
     st->loaded = load_scene(std::move(inputs), o);
   }
-  for (const auto& s : st->loaded.stats()) {
-    if (s.stage == "voxelize") st->t_voxelize += s.seconds;
-    if (s.stage == "classify" || s.stage == "points") st->t_classify += s.seconds;
-  }
   return st;
 }
 

@@ -42,7 +42,6 @@ struct ExactEntry {
 struct SceneState {
   std::string key;  ///< scene_key of the cells it serves
   LoadedScene loaded;
-  double t_voxelize = 0, t_classify = 0;
   std::map<std::string, NormalsEntry> normals;
   std::map<ReferenceKind, std::unique_ptr<ExactReference>> references;
   std::map<std::string, ExactEntry> exact;  ///< by camera label + reference

@@ -27,16 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e;
-}
-
-bool is_mesh_ext(const std::string& e) {
-  return e == ".off" || e == ".obj" || e == ".ply" || e == ".stl";
-}
-
 /// Bytes this process may still allocate: MemAvailable, else the physical memory.
 std::size_t available_memory() {
   std::ifstream in("/proc/meminfo");
@@ -104,7 +94,9 @@ std::size_t estimate_memory(const GridSpec& spec, Storage storage) {
 }
 
 bool is_builtin_scene(const std::string& name) {
-  return name == "paper:two-spheres" || name == "paper:two-cuboids";
+  for (const auto& n : builtin_scene_names())
+    if (n == name) return true;
+  return false;
 }
 
 std::vector<std::string> builtin_scene_names() {
@@ -120,8 +112,9 @@ std::vector<SceneInput> builtin_scene(const std::string& name, int* default_reso
     prims = paper_two_cuboids();
     if (default_resolution) *default_resolution = 50;
   } else {
-    throw InvalidInput("unknown built-in scene '" + name +
-                       "' (built-in scenes: paper:two-spheres, paper:two-cuboids)");
+    std::string known;
+    for (const auto& n : builtin_scene_names()) known.append(known.empty() ? "" : ", ").append(n);
+    throw InvalidInput("unknown built-in scene '" + name + "' (built-in scenes: " + known + ")");
   }
   std::vector<SceneInput> in;
   for (auto& p : prims) in.push_back({p.name.empty() ? p.describe() : p.name, p});
@@ -129,7 +122,7 @@ std::vector<SceneInput> builtin_scene(const std::string& name, int* default_reso
 }
 
 bool is_volume_source(const std::string& source) {
-  if (is_builtin_scene(source) || is_mesh_ext(lower_ext(source))) return false;
+  if (is_builtin_scene(source) || mesh_format_from_extension(source)) return false;
   return detect_volume_format(source).has_value();
 }
 
@@ -189,6 +182,7 @@ struct LoadedScene::Impl {
   std::vector<std::string> notes;
   std::string description;
   mutable std::vector<StageStat> stats;
+  mutable std::mutex stats_mutex;
 
   // Packed storage.
   PackedScene packed;
@@ -201,7 +195,9 @@ struct LoadedScene::Impl {
   mutable std::mutex accel_mutex;
 
   void record(const std::string& stage, double seconds) const {
-    stats.push_back({stage, seconds, peak_rss_mib()});
+    const double rss = peak_rss_mib();
+    std::lock_guard<std::mutex> lock(stats_mutex);
+    stats.push_back({stage, seconds, rss});
   }
 };
 
@@ -246,12 +242,16 @@ void LoadedScene::set_description(std::string description) {
 const std::vector<StageStat>& LoadedScene::stats() const {
   return m_impl->stats;
 }
-void LoadedScene::record(const std::string& stage, double seconds) const {
-  m_impl->record(stage, seconds);
+double LoadedScene::seconds(const std::string& stage) const {
+  std::lock_guard<std::mutex> lock(m_impl->stats_mutex);
+  double t = 0;
+  for (const auto& st : m_impl->stats)
+    if (st.stage == stage) t += st.seconds;
+  return t;
 }
 
-bool LoadedScene::has_dense() const {
-  return m_impl->dense.has_value();
+void LoadedScene::record(const std::string& stage, double seconds) const {
+  m_impl->record(stage, seconds);
 }
 
 const ClassifiedScene& LoadedScene::dense() const {

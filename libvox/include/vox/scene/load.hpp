@@ -103,11 +103,12 @@ class LoadedScene {
   /// recorded itself (normals, visibility, dense, ...).
   const std::vector<StageStat>& stats() const;
   void record(const std::string& stage, double seconds) const;
+  /// Seconds recorded for `stage` so far (summed over its entries; 0 if none).
+  double seconds(const std::string& stage) const;
 
   /// The dense classified scene (built on first use when storage() is Packed; the same ids
   /// and labels: to_scene + classify are tested against the packed stages).
   const ClassifiedScene& dense() const;
-  bool has_dense() const;
   /// The packed form. \pre storage() == Storage::Packed.
   const PackedScene& packed() const;
   const LabelGrid2& labels() const;
