@@ -79,7 +79,7 @@ Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const Re
 std::vector<std::uint8_t> intrusion_flags(const LoadedScene& ls, const ViewResult& r,
                                           const Reference& e, const MetricsOptions& mo) {
   const auto kinds =
-      classify_intrusions(ls.spec(), r.points, r.visibility, e.solids(), *r.camera, mo);
+      classify_intrusions(ls.spec(), *r.points, r.visibility, e.solids(), *r.camera, mo);
   std::vector<std::uint8_t> f(kinds.size(), 0);
   for (std::size_t n = 0; n < kinds.size(); ++n)
     f[n] = kinds[n] == IntrusionKind::CrossObject || kinds[n] == IntrusionKind::HiddenSheet;
@@ -106,7 +106,7 @@ Runner add_compare(CLI::App& app) {
     Stopwatch sw;
     const Reference e = compute_reference(ls, r, *ref);
     const Metrics m =
-        compute_metrics(ls.spec(), r.points, r.visibility, e.exact, e.image, e.solids(), *r.camera,
+        compute_metrics(ls.spec(), *r.points, r.visibility, e.exact, e.image, e.solids(), *r.camera,
                         ref->metrics, e.fine ? &*e.fine : nullptr);
     std::printf("reference %s (%.3f s)\n%s", ref->reference.c_str(), sw.seconds(),
                 m.to_lines().c_str());
@@ -158,7 +158,7 @@ Runner add_render(CLI::App& app) {
     SplatOptions so;
     so.splat_px = *splat;
     const RgbImage points =
-        render_visible_points(ls.spec(), r.points, r.normals, r.visibility, *r.camera, frame, so);
+        render_visible_points(ls.spec(), *r.points, r.normals, r.visibility, *r.camera, frame, so);
     RgbImage img = points;
     std::vector<RgbImage> panels;
     std::vector<std::string> captions;
@@ -167,7 +167,7 @@ Runner add_render(CLI::App& app) {
       const RgbImage exact = render_depth_image(e.image, *r.camera);
       if (*mode == "exact") img = exact;
       if (*mode == "overlay")
-        img = render_error_overlay(e.image, *r.camera, ls.spec(), r.points, r.visibility, e.exact,
+        img = render_error_overlay(e.image, *r.camera, ls.spec(), *r.points, r.visibility, e.exact,
                                    intrusion_flags(ls, r, e, ref->metrics));
       if (*mode == "panel") {
         panels = {points, exact};

@@ -62,8 +62,8 @@ void write_witness_rays(const conjecture::WitnessFiles& w, const conjecture::Stu
     v.rays = rays;
     const ViewResult r = compute_view(ls, v);
     const std::int32_t idx = [&] {
-      for (std::size_t n = 0; n < r.points.size(); ++n)
-        if (r.points.points[n] == w.point) return static_cast<std::int32_t>(n);
+      for (std::size_t n = 0; n < r.points->size(); ++n)
+        if (r.points->points[n] == w.point) return static_cast<std::int32_t>(n);
       return std::int32_t{-1};
     }();
     const PointState want = std::string(rays) == "6" ? w.state6 : w.state26;

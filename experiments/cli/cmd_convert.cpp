@@ -103,9 +103,9 @@ Runner add_export(CLI::App& app) {
       o.comments.push_back({"rays", to_string(r.rays)});
       o.comments.push_back({"normals", r.normal_spec.name()});
       // Surface points are in linear order: find the owner of each face by binary search.
-      std::vector<std::size_t> lin(r.points.size());
+      std::vector<std::size_t> lin(r.points->size());
       const GridSpec& g = ls.spec();
-      for (std::size_t n = 0; n < lin.size(); ++n) lin[n] = g.linear(r.points.points[n]);
+      for (std::size_t n = 0; n < lin.size(); ++n) lin[n] = g.linear(r.points->points[n]);
       VOX_ASSERT(std::is_sorted(lin.begin(), lin.end()));
       for (std::size_t v : mesh.face_voxel) {
         const auto it = std::lower_bound(lin.begin(), lin.end(), v);

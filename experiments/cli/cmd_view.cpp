@@ -305,10 +305,10 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   const ViewResult r6 = compute_view(ls, v);
   v.rays = "26";
   const ViewResult r26 = compute_view(ls, v);
-  std::size_t idx = r26.points.size();
-  for (std::size_t q = 0; q < r26.points.size(); ++q)
-    if (r26.points.points[q] == p) idx = q;
-  if (idx == r26.points.size())
+  std::size_t idx = r26.points->size();
+  for (std::size_t q = 0; q < r26.points->size(); ++q)
+    if (r26.points->points[q] == p) idx = q;
+  if (idx == r26.points->size())
     throw InvalidInput(wj.string() + ": the point " + coord_json(p).dump() +
                        " is not a surface point");
   const GridSpec& spec = ls.spec();
@@ -318,11 +318,11 @@ void write_witness_view(const fs::path& dir, const fs::path& out) {
   const auto ray26 = conjecture::ray_until(spec, p, *r26.camera, RayModel::TwentySix, b26);
   PageData d;
   d.title = "witness " + id;
-  d.description = dir.filename().string() + ": " + std::to_string(r26.points.size()) +
+  d.description = dir.filename().string() + ": " + std::to_string(r26.points->size()) +
                   " surface points; colours: the 26-ray decision";
   d.spec = spec;
   d.camera = r26.camera.get();
-  d.points = &r26.points;
+  d.points = r26.points;
   d.normals = &r26.normals;
   d.visibility = &r26.visibility;
   d.visibility6 = &r6.visibility;
@@ -369,7 +369,7 @@ Runner add_view(CLI::App& app) {
                       to_string(r.rays) + ", normals " + r.normal_spec.name();
       d.spec = ls.spec();
       d.camera = r.camera.get();
-      d.points = &r.points;
+      d.points = r.points;
       d.normals = &r.normals;
       d.visibility = &r.visibility;
       d = objects_of(ls.dense(), std::move(d));

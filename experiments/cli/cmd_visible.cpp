@@ -52,7 +52,7 @@ ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
   r.normal_spec = NormalSpec::parse(v.normals);
   std::optional<tbb::global_control> limit;
   if (v.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, v.threads);
-  r.points = ls.points();
+  r.points = &ls.points();
   Stopwatch sn;
   r.normals = ls.normals(r.normal_spec);
   r.normal_seconds = sn.seconds();
@@ -89,7 +89,7 @@ void print_view_summary(const ViewResult& r) {
 PointsPly to_ply(const LoadedScene& ls, const ViewResult& r) {
   PointsPly d;
   d.spec = ls.spec();
-  d.points = r.points;
+  d.points = *r.points;
   d.normals = r.normals;
   d.visibility = r.visibility;
   d.comments = {

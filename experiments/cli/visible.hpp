@@ -25,7 +25,7 @@ struct ViewResult {
   Criterion criterion;
   RayOptions rays;
   NormalSpec normal_spec;
-  SurfacePoints points;
+  const SurfacePoints* points = nullptr;  ///< the scene's (LoadedScene::points), not a copy
   std::vector<Vec3> normals;
   std::vector<PointVisibility> visibility;
   double normal_seconds = 0, visibility_seconds = 0;
