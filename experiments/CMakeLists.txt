@@ -58,7 +58,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/viewer/page.html VOX_VIEW_PAGE)
 configure_file(viewer/page_template.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/viewer/page_template.cpp @ONLY)
 add_executable(vox ${VOX_CLI_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/viewer/page_template.cpp)
-target_include_directories(vox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_include_directories(vox PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli ${CMAKE_CURRENT_BINARY_DIR}/harness)  # build_info.hpp: --version
 # yaml-cpp reaches the program through vox_harness (configs); the CLI itself reads no YAML.
 target_link_libraries(vox PRIVATE vox::vox vox_harness vox_conjecture CLI11::CLI11
                       nlohmann_json::nlohmann_json)

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "common.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 
 namespace vox::cli {
 
@@ -18,7 +23,7 @@ void SceneArgs::add_to(CLI::App& app, bool many) {
         ->required()
         ->expected(1);
   app.add_option("--res", resolution, "Voxels along the longest axis (meshes: default 64)")
-      ->check(CLI::Range(1, 1 << 15));
+      ->check(CLI::Range(1, kMaxResolution));
   app.add_option("--voxel-size", voxel_size, "Voxel size h in world units (overrides --res)")
       ->check(CLI::PositiveNumber);
   app.add_option("--components", components,
@@ -36,6 +41,39 @@ void SceneArgs::add_to(CLI::App& app, bool many) {
                  "the dense one), dense or packed: for checking one against the other")
       ->check(CLI::IsMember({"auto", "dense", "packed"}));
   app.add_flag("--stats", stats, "Print the time and peak memory of every stage");
+  app.add_flag("-q,--quiet", quiet, "No progress lines on stderr (shown only on a terminal)");
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+void check_output_path(const std::string& option, const std::string& path,
+                       const std::vector<std::string>& extensions) {
+  namespace fs = std::filesystem;
+  auto fail = [&](const std::string& problem) {
+    throw UsageError(option + " " + path + ": " + problem);
+  };
+  if (path.empty()) fail("empty path");
+  if (!extensions.empty()) {
+    const std::string ext = lower_extension(path);
+    if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
+      std::string list;
+      for (const auto& e : extensions) list += (list.empty() ? "" : ", ") + e;
+      fail((ext.empty() ? std::string("no extension") : "unsupported extension " + ext) +
+           " (expected " + list + ")");
+    }
+  }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) fail("is a folder");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::exists(dir, ec)) fail("folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec)) fail(dir.string() + " is not a folder");
+  if (::access(dir.c_str(), W_OK) != 0) fail("folder " + dir.string() + " is not writable");
 }
 
 LoadOptions SceneArgs::options() const {

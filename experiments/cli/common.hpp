@@ -14,6 +14,24 @@
 
 namespace vox::cli {
 
+/// A usage error: a bad option value, an impossible option combination or an unusable output
+/// path, found before any work. `main` prints "vox: error: MESSAGE" and exits 2, as for
+/// CLI11's own parse errors; every other vox::Error exits 1. The message names the option and
+/// what it accepts ("--object 99: no such object (ids 1..2)").
+class UsageError : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
+/// Check an output path before any work is done: its extension (lower-cased, with the dot) is
+/// one of `extensions` (empty: any), its folder exists, is a folder and is writable, and the
+/// path itself is not a folder. 	hrows UsageError "OPTION PATH: PROBLEM".
+void check_output_path(const std::string& option, const std::string& path,
+                       const std::vector<std::string>& extensions);
+
+/// The lower-cased extension of `path` with its dot (".vol"; "" when there is none).
+std::string lower_extension(const std::string& path);
+
 /// Options every scene-taking command shares (the scene layer's LoadOptions on the command line).
 struct SceneArgs {
   std::vector<std::string> sources;  ///< mesh files, one volume file, or a built-in scene name
@@ -25,6 +43,7 @@ struct SceneArgs {
   int border = 6;
   std::string storage = "auto";
   bool stats = false;
+  bool quiet = false;  ///< --quiet: no progress on stderr
   void add_to(CLI::App& app, bool many);
   LoadOptions options() const;
 };

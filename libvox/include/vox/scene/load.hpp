@@ -44,8 +44,12 @@ struct MeshPolicy {
   bool allow_self_intersections = false;
 };
 
+/// The largest `resolution` the CLI (`--res`) and the configs (`grid.resolution`) accept; the
+/// memory estimate refuses most grids long before this.
+inline constexpr int kMaxResolution = 1 << 15;
+
 struct LoadOptions {
-  int resolution = 0;       ///< voxels along the longest axis; 0: the source's default
+  int resolution = 0;       ///< voxels along the longest axis (1..kMaxResolution); 0: default
   double voxel_size = 0.0;  ///< > 0 overrides resolution
   int padding = 1;
   ComponentPolicy components = ComponentPolicy::KeepAll;
