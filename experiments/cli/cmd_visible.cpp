@@ -17,31 +17,69 @@ namespace vox::cli {
 
 void ViewArgs::add_to(CLI::App& app) {
   auto* o = app.add_option("--ortho", ortho,
-                           "Orthographic viewing direction DX,DY,DZ (from the viewer into the "
-                           "scene)");
+                           "Orthographic viewing direction DX,DY,DZ[,UX,UY,UZ] (from the viewer "
+                           "into the scene; optional up vector of the image)");
   auto* p = app.add_option("--persp", persp,
-                           "Perspective camera EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]] (centre of "
-                           "projection, look-at (default: grid centre), up, field of view)");
+                           "Perspective camera EX,EY,EZ[,LX,LY,LZ[,UX,UY,UZ[,FOV]]] in world "
+                           "units (the mesh's coordinates): centre of projection, look-at "
+                           "(default: grid centre), up, vertical field of view in degrees");
   o->excludes(p);
-  app.add_option("--criterion", criterion, "strict | tangent | halfspace | skip:K")
+  app.add_option("--criterion", criterion,
+                 "Grazing-hit criterion: strict | tangent | halfspace (the paper's) | skip:K")
       ->capture_default_str();
-  app.add_option("--rays", rays, "Discrete rays: 6 | 6s (supercover ties) | 26 | mixed")
+  app.add_option("--rays", rays,
+                 "Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (26, then 6 "
+                 "where 26 is blocked) | mixed-6s")
       ->capture_default_str();
   app.add_option("--normals", normals,
-                 "Normal estimator: true | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | "
-                 "pca[:r=R] | cd")
+                 "Normal estimator: auto (true when the scene has its meshes or primitives, "
+                 "else tw:r=2, as configs) | true | zh | "
+                 "tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | pca[:r=R] | cd")
       ->capture_default_str();
   app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
 }
 
-Camera ViewArgs::camera(const GridSpec& spec) const {
-  if (!ortho.empty()) return parse_camera_option("--ortho", ortho);
-  if (!persp.empty()) {
-    const Vec3 centre = spec.world(
-        Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1), 0.5 * (spec.dims[2] - 1)));
-    return parse_camera_option("--persp", persp, centre);
+namespace {
+
+/// Run `parse`, turning its InvalidInput into a UsageError that names the option.
+template <class F>
+void check_option(const std::string& option, const std::string& value, F&& parse) {
+  try {
+    parse();
+  } catch (const InvalidInput& e) {
+    throw UsageError(option + " " + value + ": " + e.what());
   }
-  throw InvalidInput("a camera is required: --ortho DX,DY,DZ or --persp EX,EY,EZ[,...]");
+}
+
+}  // namespace
+
+void ViewArgs::validate(bool need_camera) const {
+  if (need_camera && ortho.empty() && persp.empty())
+    throw UsageError("a camera is required: --ortho DX,DY,DZ or --persp EX,EY,EZ[,...]");
+  if (!ortho.empty())
+    check_option("--ortho", ortho, [&] { parse_camera_option("--ortho", ortho); });
+  if (!persp.empty())
+    check_option("--persp", persp, [&] { parse_camera_option("--persp", persp); });
+  check_option("--criterion", criterion, [&] { Criterion::parse(criterion); });
+  check_option("--rays", rays, [&] { parse_ray_options(rays); });
+  if (normals != "auto") check_option("--normals", normals, [&] { NormalSpec::parse(normals); });
+}
+
+Camera ViewArgs::camera(const GridSpec& spec) const {
+  validate();
+  if (!ortho.empty()) return parse_camera_option("--ortho", ortho);
+  const Vec3 centre = spec.world(
+      Vec3(0.5 * (spec.dims[0] - 1), 0.5 * (spec.dims[1] - 1), 0.5 * (spec.dims[2] - 1)));
+  return parse_camera_option("--persp", persp, centre);
+}
+
+NormalSpec ViewArgs::normal_spec(const LoadedScene& ls) const {
+  if (normals != "auto") return NormalSpec::parse(normals);
+  bool all_geometry = !ls.objects().empty();
+  for (const auto& o : ls.objects())
+    all_geometry =
+        all_geometry && o.id < ls.geometry().solid_of.size() && ls.geometry().solid_of[o.id] >= 0;
+  return NormalSpec::parse(default_normals(all_geometry));
 }
 
 ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
@@ -49,7 +87,20 @@ ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
   r.camera = std::make_unique<Camera>(v.camera(ls.spec()));
   r.criterion = Criterion::parse(v.criterion);
   r.rays = parse_ray_options(v.rays);
-  r.normal_spec = NormalSpec::parse(v.normals);
+  r.normal_spec = v.normal_spec(ls);
+  if (r.camera->is_perspective()) {
+    // An eye inside the grid box sees the scene from within: legal, but rarely meant.
+    const GridSpec& g = ls.spec();
+    const Vec3 eye = r.camera->centre();
+    const Vec3 e = g.index(eye);
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) inside = inside && e[a] >= -0.5 && e[a] <= g.dims[a] - 0.5;
+    if (inside)
+      std::printf(
+          "note: the --persp eye (%g, %g, %g) is inside the grid box (world units, as "
+          "the mesh): points behind it are not seen\n",
+          eye.x(), eye.y(), eye.z());
+  }
   std::optional<tbb::global_control> limit;
   if (v.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, v.threads);
   r.points = &ls.points();
@@ -116,6 +167,11 @@ Runner add_visible(CLI::App& app) {
       ->check(CLI::IsMember({"mesh", "cubes"}));
   sub->add_flag("--ascii", *ascii, "Write ASCII PLY (default: binary little-endian)");
   return [=]() {
+    view->validate();
+    if (!out->empty()) check_output_path("-o", *out, {".ply"});
+    if (*reference == "mesh" && args->sources.size() == 1 && is_volume_source(args->sources[0]))
+      throw UsageError("--reference mesh: " + args->sources[0] +
+                       " is a volume file, it has no mesh (use --reference cubes)");
     LoadedScene ls = load_scene(*args);
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);

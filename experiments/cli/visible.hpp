@@ -14,10 +14,15 @@ struct ViewArgs {
   std::string ortho, persp;
   std::string criterion = "halfspace";
   std::string rays = "26";
-  std::string normals = "tw";
+  std::string normals = "auto";
   int threads = 0;
   void add_to(CLI::App& app);
+  /// Parse every option before any work: \throws UsageError naming the option and what it
+  /// accepts (a missing camera too, unless `need_camera` is false).
+  void validate(bool need_camera = true) const;
   Camera camera(const GridSpec& spec) const;
+  /// The normal estimator for `ls`: --normals, or default_normals when it is `auto`.
+  NormalSpec normal_spec(const LoadedScene& ls) const;
 };
 
 struct ViewResult {

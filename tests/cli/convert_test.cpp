@@ -113,8 +113,8 @@ TEST_F(ConvertCli, ExportWritesClosedColouredMeshes) {
   EXPECT_NE(slurp(p("m.obj")).find("mtllib m.mtl"), std::string::npos);
   EXPECT_NE(slurp(p("m.mtl")).find("newmtl"), std::string::npos);
   EXPECT_EQ(read_mesh(p("m.obj")).num_faces(), t.num_faces());
-  // state colouring needs a camera
-  EXPECT_EQ(vox("export " + p("s.vol") + " -o " + p("n.off") + " --color state").status, 1);
+  // state colouring needs a camera: a usage error
+  EXPECT_EQ(vox("export " + p("s.vol") + " -o " + p("n.off") + " --color state").status, 2);
 }
 
 TEST_F(ConvertCli, VisibleReferenceAddsTheExactFlagOnlyWhenAsked) {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <type_traits>
 
@@ -338,6 +339,34 @@ void check_memory(const GridSpec& spec, Storage storage, const LoadOptions& o) {
                        " available: lower the resolution (--res)");
 }
 
+/// Share of surface points on a wall one voxel thick (both 6-neighbours along some axis empty):
+/// their normals and the front-facing test see both sides of the wall, so a view misses about
+/// half of them as back-facing. Above a quarter of the surface, a note suggests a higher --res.
+template <class LabelAt>
+void note_thin_walls(LoadedScene::Impl& s, const LabelAt& label_at) {
+  const std::size_t n = s.points.size();
+  if (n == 0) return;
+  std::size_t thin = 0;
+  for (const Coord c : s.points.points)
+    for (int a = 0; a < 3; ++a) {
+      Coord lo = c, hi = c;
+      (a == 0 ? lo.i : a == 1 ? lo.j : lo.k) -= 1;
+      (a == 0 ? hi.i : a == 1 ? hi.j : hi.k) += 1;
+      if (label_at(lo) == Label::Empty && label_at(hi) == Label::Empty) {
+        ++thin;
+        break;
+      }
+    }
+  if (4 * thin <= n) return;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%.0f %% of the surface points lie on walls one voxel thick (both neighbours "
+                "along an axis outside): their normals are unreliable and about half of them "
+                "read as back-facing; a higher --res resolves the walls",
+                100.0 * static_cast<double>(thin) / static_cast<double>(n));
+  s.notes.emplace_back(buf);
+}
+
 void finish_packed(LoadedScene::Impl& s, PackedScene packed) {
   Stopwatch sc;
   s.labels = classify_packed(packed, s.border);
@@ -354,6 +383,7 @@ void finish_packed(LoadedScene::Impl& s, PackedScene packed) {
   s.inside = all - s.points.size();
   s.packed = std::move(packed);
   s.storage = Storage::Packed;
+  note_thin_walls(s, [&](Coord c) { return s.labels.get(c); });
 }
 
 void finish_dense(LoadedScene::Impl& s, Scene scene) {
@@ -368,6 +398,7 @@ void finish_dense(LoadedScene::Impl& s, Scene scene) {
   for (const auto& o : s.objects) all += o.voxels;
   s.inside = all - s.points.size();
   s.storage = Storage::Dense;
+  note_thin_walls(s, [&](Coord c) { return s.dense->labels.get(c, Label::Empty); });
 }
 
 }  // namespace
@@ -385,7 +416,8 @@ LoadedScene load_scene(std::vector<SceneInput> inputs, const LoadOptions& option
   fit.resolution = options.resolution ? options.resolution : 64;
   fit.voxel_size = options.voxel_size;
   fit.padding = options.padding;
-  fit.max_voxels = std::size_t{1} << 40;  // the memory check below decides
+  // The memory check below decides, with a message naming the grid and --res.
+  fit.max_voxels = std::numeric_limits<std::size_t>::max();
   s.spec = fit_grid(bounds(inputs), fit);
   // The packed voxelizer implements the fast method only; the others are references.
   const Storage storage =

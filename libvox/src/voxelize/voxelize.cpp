@@ -60,14 +60,17 @@ GridSpec fit_grid(const Eigen::AlignedBox3d& bounds, const FitOptions& options) 
     const double cover = std::max(1.0, std::ceil(extent[a] / h * (1.0 - 1e-12)));
     const double n = cover + 2.0 * options.padding;
     if (!(n <= 65536.0))
-      throw InvalidInput("fit_grid: " + std::to_string(n) + " voxels along axis " +
-                         std::to_string(a) + " (more than 65536; voxel size too small?)");
+      throw InvalidInput("fit_grid: " + std::to_string(std::llround(n)) +
+                         " voxels along axis " + std::to_string(a) +
+                         " (more than 65536): lower the resolution or raise the voxel size");
     spec.dims[a] = static_cast<int>(n);
     total *= n;
   }
   if (total > static_cast<double>(options.max_voxels))
-    throw InvalidInput("fit_grid: " + std::to_string(total) + " voxels in all (more than " +
-                       std::to_string(options.max_voxels) + "; voxel size too small?)");
+    throw InvalidInput("fit_grid: grid " + std::to_string(spec.dims[0]) + " x " +
+                       std::to_string(spec.dims[1]) + " x " + std::to_string(spec.dims[2]) +
+                       " has more than " + std::to_string(options.max_voxels) +
+                       " voxels: lower the resolution or raise the voxel size");
   const Vec3 centre = box.center();
   for (int a = 0; a < 3; ++a) spec.origin[a] = centre[a] - h * 0.5 * (spec.dims[a] - 1);
   return spec;

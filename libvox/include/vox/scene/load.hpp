@@ -137,6 +137,13 @@ class LoadedScene {
   friend LoadedScene load_scene(Scene, SceneGeometry, const LoadOptions&);
 };
 
+/// The normals used when none are asked for (the CLI's `--normals auto` and a config without
+/// `normals:`): `true` when every object has its source geometry (meshes, primitives, built-in
+/// scenes), else `tw:r=2,win=cube,w=one`, the paper's estimator (volume files).
+inline const char* default_normals(bool all_geometry) {
+  return all_geometry ? "true" : "tw:r=2,win=cube,w=one";
+}
+
 /// Built-in scenes: "paper:two-spheres" (Fig. 6, default 75^3), "paper:two-cuboids" (Fig. 7,
 /// default 50^3).
 bool is_builtin_scene(const std::string& name);

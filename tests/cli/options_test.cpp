@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The command line's contract (README "Command line"): usage errors exit 2 with one
+// "vox: error:" line naming the option, before any work and without output; --version; the
+// notes a user needs (one-voxel walls, a perspective eye inside the grid); one normals default
+// (`auto`: the configs' rule) for every verb.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/process.hpp"
+#include "vox/io/points.hpp"
+
+namespace vox {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::RunResult;
+using test::TempDir;
+
+RunResult vox(const std::string& args) {
+  static const TempDir scratch("vox_options_test");
+  return test::run_shell(std::string(VOX_CLI) + " " + args, scratch.path());
+}
+
+int line_count(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+/// Exit 2, stderr starting with "vox: error: " and naming `what`, nothing on stdout.
+void expect_usage_error(const std::string& args, const std::string& what) {
+  const RunResult r = vox(args);
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("vox: error: ", 0), 0u) << args << ": " << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << args << ": '" << what << "' not in " << r.err;
+  EXPECT_LE(line_count(r.err), 2) << r.err;  // the error (+ CLI11's "Run with --help" hint)
+  EXPECT_EQ(r.out, "") << args;
+}
+
+TEST(CliOptions, UsageErrorsExitTwoNamingTheOption) {
+  const std::string s = "paper:two-spheres --res 16 ";
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --criterion foo", "--criterion foo");
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --rays 7", "--rays 7");
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --normals foo", "--normals foo");
+  expect_usage_error("visible " + s + "--persp 1,2", "--persp 1,2");
+  expect_usage_error("visible " + s + "--ortho 0,0,0", "--ortho 0,0,0");
+  expect_usage_error("visible " + s, "a camera is required");
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --persp 0,0,3", "--persp");  // CLI11
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --no-such-option", "--no-such-option");
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --res 0", "--res");
+  expect_usage_error("visible " + s + "--ortho 0,0,1 --res 40000", "--res");
+  expect_usage_error("visible " + s + "--threads -1 --ortho 0,0,1", "--threads");
+  expect_usage_error("run --shard 3/2", "--shard");
+  expect_usage_error("no-such-verb", "");
+}
+
+TEST(CliOptions, OutputPathsCheckedBeforeWork) {
+  TempDir t;
+  // A grid of 1024^3 would take seconds to load: the refusal comes first, and writes nothing.
+  const std::string s = "paper:two-spheres --res 1024 --ortho 0,0,1 ";
+  expect_usage_error("visible " + s + "-o '" + (t / "no/such/dir/p.ply").string() + "'",
+                     "does not exist");
+  expect_usage_error("visible " + s + "-o '" + (t / "p.xyz").string() + "'", ".xyz");
+  expect_usage_error("visible " + s + "-o '" + t.path().string() + "'", "");
+  EXPECT_TRUE(fs::is_empty(t.path()));
+}
+
+TEST(CliOptions, MeshReferenceOfAVolumeRefusedBeforeWork) {
+  TempDir t;
+  const fs::path vol = t / "s.vol";
+  ASSERT_EQ(vox("voxelize paper:two-spheres --res 12 -q -o '" + vol.string() + "'").status, 0);
+  expect_usage_error("visible '" + vol.string() + "' --ortho 0,0,1 --reference mesh",
+                     "--reference mesh");
+  EXPECT_EQ(vox("visible '" + vol.string() + "' --ortho 0,0,1 --reference cubes").status, 0);
+}
+
+TEST(CliOptions, VersionAndHelpExitZero) {
+  const RunResult v = vox("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_EQ(v.out.rfind("vox 0.", 0), 0u) << v.out;
+  EXPECT_NE(v.out.find("CGAL"), std::string::npos) << v.out;
+  const RunResult h = vox("visible --help");
+  EXPECT_EQ(h.status, 0);
+  EXPECT_NE(h.out.find("world units"), std::string::npos);  // --persp says its units
+  EXPECT_NE(h.out.find("mixed-6s"), std::string::npos);
+  EXPECT_NE(h.out.find("UX,UY,UZ]"), std::string::npos);  // the 6-number --ortho
+}
+
+/// An OFF box [0,1]^2 x [0,t].
+std::string box_off(double t) {
+  return "OFF\n8 12 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 " + std::to_string(t) + "\n1 0 " +
+         std::to_string(t) + "\n1 1 " + std::to_string(t) + "\n0 1 " + std::to_string(t) +
+         "\n3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 1 2 6\n3 1 6 5\n3 2 3 7\n"
+         "3 2 7 6\n3 3 0 4\n3 3 4 7\n";
+}
+
+TEST(CliOptions, ThinWallsNoteSuggestsAHigherResolution) {
+  TempDir t;
+  // At --res 32 the plate 0.6 h thick is one voxel thick (its centre is a voxel centre): every
+  // surface point has both z-neighbours outside. A cube has no such point.
+  const fs::path plate = t / "plate.off", cube = t / "cube.off";
+  test::write_bytes(plate, box_off(0.6 / 32));
+  test::write_bytes(cube, box_off(1.0));
+  const RunResult p = vox("check '" + plate.string() + "' --res 32");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.out.find("note: 100 % of the surface points lie on walls one voxel thick"),
+            std::string::npos)
+      << p.out;
+  EXPECT_NE(p.out.find("higher --res"), std::string::npos);
+  const RunResult c = vox("check '" + cube.string() + "' --res 32");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(c.out.find("one voxel thick"), std::string::npos) << c.out;
+}
+
+TEST(CliOptions, PerspectiveEyeInsideTheGridIsNoted) {
+  TempDir t;
+  // At --res 16 the grid box of Fig. 6's spheres is [0.075, 0.93] x [0.1, 0.89] x [0.04, 0.98]
+  // (origin minus half a voxel); (0.11, 0.13, 0.07) is in its corner, outside both spheres;
+  // (0.5, 0.5, 3) is outside the box.
+  const RunResult in = vox("visible paper:two-spheres --res 16 --persp 0.11,0.13,0.07");
+  ASSERT_EQ(in.status, 0) << in.err;
+  EXPECT_NE(in.out.find("note: the --persp eye"), std::string::npos) << in.out;
+  const RunResult out = vox("visible paper:two-spheres --res 16 --persp 0.5,0.5,3");
+  ASSERT_EQ(out.status, 0) << out.err;
+  EXPECT_EQ(out.out.find("note: the --persp eye"), std::string::npos) << out.out;
+}
+
+TEST(CliOptions, NormalsDefaultIsTheConfigsRule) {
+  TempDir t;
+  auto ply = [&](const std::string& scene, const std::string& normals, const std::string& name) {
+    const fs::path p = t / name;
+    const RunResult r = vox("visible " + scene + " --res 16 --ortho 0.3,0.2,-1 " + normals +
+                            " -o '" + p.string() + "'");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return read_points_ply(p);
+  };
+  auto same_normals = [](const PointsPly& a, const PointsPly& b) {
+    if (a.normals.size() != b.normals.size() || a.normals.empty()) return false;
+    for (std::size_t n = 0; n < a.normals.size(); ++n)
+      if (a.normals[n] != b.normals[n]) return false;
+    return true;
+  };
+  // Built-in scene (source geometry): auto = true.
+  const PointsPly a = ply("paper:two-spheres", "", "a.ply");
+  EXPECT_TRUE(same_normals(a, ply("paper:two-spheres", "--normals true", "b.ply")));
+  EXPECT_FALSE(same_normals(a, ply("paper:two-spheres", "--normals tw:r=2", "c.ply")));
+  // Volume file (no geometry): auto = tw:r=2,win=cube,w=one.
+  const fs::path vol = t / "s.vol";
+  ASSERT_EQ(vox("voxelize paper:two-spheres --res 16 -q -o '" + vol.string() + "'").status, 0);
+  const std::string v = "'" + vol.string() + "'";
+  EXPECT_TRUE(same_normals(ply(v, "", "d.ply"), ply(v, "--normals tw:r=2", "e.ply")));
+}
+
+}  // namespace
+}  // namespace vox
