@@ -46,6 +46,7 @@ if(VOX_POPCNT AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CR
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh CONFIG REQUIRED)  # before CGAL, whose FindOpenMesh.cmake would shadow it
 find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)

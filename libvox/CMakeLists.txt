@@ -9,6 +9,8 @@ target_include_directories(libvox
 target_link_libraries(libvox
   PUBLIC Eigen3::Eigen TBB::tbb
   PRIVATE CGAL::CGAL ZLIB::ZLIB PNG::PNG
+  # Half-edge meshes (src/mesh/openmesh_tools.cpp only): Loop, quadric decimation, corner normals.
+  OpenMeshCore OpenMeshTools
   # Header-only and used only in src/ (raw sidecar, metrics JSON): not part of the export.
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_definitions(libvox PUBLIC _USE_MATH_DEFINES)
@@ -57,6 +59,8 @@ function(vox_write_package_config)
     string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" item "${item}")
     if(item MATCHES "^([A-Za-z0-9_.+-]+)::")
       list(APPEND packages ${CMAKE_MATCH_1})
+    elseif(item MATCHES "^OpenMesh(Core|Tools)$")  # OpenMesh exports un-namespaced targets
+      list(APPEND packages OpenMesh)
     elseif(TARGET ${item})
       message(FATAL_ERROR "libvox links target '${item}' without a Pkg:: namespace: "
                           "libvoxConfig.cmake cannot tell which package provides it "
@@ -68,6 +72,8 @@ function(vox_write_package_config)
   foreach(pkg IN LISTS packages)
     if(pkg STREQUAL "Eigen3")
       string(APPEND VOX_FIND_DEPENDENCIES "find_dependency(Eigen3 3.3 NO_MODULE)\n")
+    elseif(pkg STREQUAL "OpenMesh")  # CONFIG: CGAL's FindOpenMesh.cmake defines no targets
+      string(APPEND VOX_FIND_DEPENDENCIES "find_dependency(OpenMesh CONFIG)\n")
     else()
       string(APPEND VOX_FIND_DEPENDENCIES "find_dependency(${pkg})\n")
     endif()
