@@ -15,6 +15,7 @@
 #include "build_info.hpp"
 
 #include "common.hpp"
+#include "progress_sink.hpp"
 #include "visible.hpp"
 
 namespace vox::cli {
@@ -76,7 +77,8 @@ int main(int argc, char** argv) {
   }
   try {
     for (auto* sub : app.get_subcommands())
-      if (auto it = runners.find(sub); it != runners.end()) return it->second();
+      if (auto it = runners.find(sub); it != runners.end())
+        return vox::cli::install_progress(*sub), it->second();  // progress_sink.hpp
     return 2;
   } catch (const vox::cli::UsageError& e) {
     std::fprintf(stderr, "vox: error: %s\n", e.what());

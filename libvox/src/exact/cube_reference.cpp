@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/exact/exact.hpp"
 
 namespace vox {
@@ -290,6 +291,7 @@ std::vector<std::uint8_t> cube_visible(const ClassifiedScene& scene, const Surfa
     });
   }
   std::vector<std::uint8_t> out(points.size(), 0);
+  ProgressScope progress("exact reference", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t n = r.begin(); n != r.end(); ++n) {
@@ -318,6 +320,7 @@ std::vector<std::uint8_t> cube_visible(const ClassifiedScene& scene, const Surfa
                           }
                         }
                       }
+                      progress.advance(r.size());
                     });
   return out;
 }

@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/exact/exact.hpp"
 
 namespace vox {
@@ -84,6 +85,7 @@ DepthImage render(const ImageFrame& frame, const RayMaker& rays, Trace&& trace) 
   img.frame = frame;
   img.depth.assign(frame.size(), std::numeric_limits<float>::infinity());
   img.object.assign(frame.size(), 0);
+  ProgressScope progress("depth image", static_cast<std::uint64_t>(frame.height));
   tbb::parallel_for(tbb::blocked_range<int>(0, frame.height),
                     [&](const tbb::blocked_range<int>& r) {
                       for (int y = r.begin(); y != r.end(); ++y)
@@ -92,6 +94,7 @@ DepthImage render(const ImageFrame& frame, const RayMaker& rays, Trace&& trace) 
                           const auto [o, d] = rays.ray(u, v);
                           trace(o, d, img.depth[frame.index(x, y)], img.object[frame.index(x, y)]);
                         }
+                      progress.advance(r.size());
                     });
   return img;
 }

@@ -14,6 +14,7 @@
 
 #include "detail/cgal_types.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/exact/exact.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/normals/normals.hpp"
@@ -188,12 +189,14 @@ std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
                          std::to_string(id));
   }
   std::vector<std::uint8_t> out(points.size(), 0);
+  ProgressScope progress("exact reference", points.size());
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, points.size(), 64),
       [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t n = r.begin(); n != r.end(); ++n)
           out[n] =
               query_point(points.objects[n], spec.world(points.points[n]), camera).is_visible();
+        progress.advance(r.size());
       });
   return out;
 }

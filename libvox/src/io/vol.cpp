@@ -29,6 +29,7 @@
 #include "io/io_util.hpp"
 #include "io/volume_formats.hpp"
 #include "vox/core/file.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/io/volume.hpp"
 
 namespace vox {
@@ -208,6 +209,7 @@ void write_vol(const fs::path& path, const PackedScene& scene, const VolWriteOpt
   const std::size_t sxy = nx * static_cast<std::size_t>(spec.dims[1]);
   std::string slice(sxy, '\0'), out;
   std::vector<char> buf(1 << 16);
+  ProgressScope progress("write volume", static_cast<std::uint64_t>(spec.dims[2]));
   for (int k = 0; k < spec.dims[2]; ++k) {
     std::fill(slice.begin(), slice.end(), '\0');
     for (const auto& o : scene.objects) {
@@ -224,6 +226,7 @@ void write_vol(const fs::path& path, const PackedScene& scene, const VolWriteOpt
     }
     if (!options.compress) {
       file.append(slice);
+      progress.advance();
       continue;
     }
     const bool last = k + 1 == spec.dims[2];
@@ -240,6 +243,7 @@ void write_vol(const fs::path& path, const PackedScene& scene, const VolWriteOpt
       }
       file.append(std::string_view(buf.data(), buf.size() - zs.avail_out));
     } while (zs.avail_out == 0 || (last && rc != Z_STREAM_END));
+    progress.advance();
   }
   if (options.compress) deflateEnd(&zs);
   file.commit();

@@ -9,6 +9,7 @@
 #include "io/io_util.hpp"
 #include "io/volume_formats.hpp"
 #include "vox/core/file.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/io/volume.hpp"
 
 namespace vox {
@@ -182,9 +183,19 @@ Volume read_volume(const fs::path& path) {
     std::error_code ec;
     if (!fs::exists(side, ec)) fail.io("raw volume without its header " + side.filename().string());
     const std::string header = detail::read_file_bytes(side, detail::Reporter{side});
-    return parse_volume(detail::read_file_bytes(path, fail), *format, path, header);
+    ProgressScope progress("read volume", 2);  // phases: the bytes, the parse
+    const std::string bytes = detail::read_file_bytes(path, fail);
+    progress.advance();
+    Volume v = parse_volume(bytes, *format, path, header);
+    progress.advance();
+    return v;
   }
-  return parse_volume(detail::read_file_bytes(path, fail), *format, path);
+  ProgressScope progress("read volume", 2);
+  const std::string bytes = detail::read_file_bytes(path, fail);
+  progress.advance();
+  Volume v = parse_volume(bytes, *format, path);
+  progress.advance();
+  return v;
 }
 
 std::vector<std::string> write_volume(const fs::path& path, const Scene& scene,
@@ -208,6 +219,7 @@ std::vector<std::string> write_volume(const fs::path& path, const Scene& scene,
   if (options.classes && options.classes->spec() != spec)
     fail.input("the classification's grid differs from the scene's");
 
+  ProgressScope progress("write volume", 2);  // phases: the values, the file
   detail::VoxelValues v;
   v.spec = spec;
   v.labels = options.labels;
@@ -223,6 +235,7 @@ std::vector<std::string> write_volume(const fs::path& path, const Scene& scene,
         (*v.classes)[n] = static_cast<std::uint8_t>((*options.classes)[n]);
     }
   }
+  progress.advance();
   std::vector<std::string> notes;
   if (options.classes && options.labels == VolumeLabels::ObjectId && *format != VolumeFormat::Vti)
     notes.push_back(to_string(*format) +
@@ -248,6 +261,7 @@ std::vector<std::string> write_volume(const fs::path& path, const Scene& scene,
       break;
     }
   }
+  progress.advance();
   return notes;
 }
 

@@ -18,6 +18,7 @@
 
 #include "tw_window.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/normals/normals.hpp"
 
 namespace vox {
@@ -398,9 +399,11 @@ std::vector<Vec3> estimate_normals(const ClassifiedScene& scene, const SurfacePo
   std::vector<std::uint8_t> fell_back(points.size(), 0);
 
   auto run = [&](auto&& per_point) {
+    ProgressScope progress("normals", points.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
                       [&](const tbb::blocked_range<std::size_t>& r) {
                         for (std::size_t n = r.begin(); n != r.end(); ++n) per_point(n);
+                        progress.advance(r.size());
                       });
   };
 

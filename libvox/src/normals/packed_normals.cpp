@@ -17,6 +17,7 @@
 
 #include "tw_window.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/normals/normals.hpp"
 
 namespace vox {
@@ -90,6 +91,7 @@ std::vector<Vec3> estimate_normals(const PackedScene& scene, const SurfacePoints
   const int r = spec.radius;
   std::vector<Vec3> out(points.size());
   std::vector<std::uint8_t> fell_back(points.size(), 0);
+  ProgressScope progress("normals", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       std::vector<std::ptrdiff_t> row_delta(terms.size());
@@ -138,6 +140,7 @@ std::vector<Vec3> estimate_normals(const PackedScene& scene, const SurfacePoints
                                        .normalized();
                         }
                       }
+                      progress.advance(range.size());
                     });
   if (stats) {
     stats->points = points.size();

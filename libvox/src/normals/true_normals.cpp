@@ -20,6 +20,7 @@
 
 #include "detail/cgal_types.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/normals/normals.hpp"
 
 namespace vox {
@@ -314,10 +315,12 @@ std::vector<Vec3> TrueNormals::normals(const GridSpec& spec, const SurfacePoints
                          std::to_string(id));
   }
   std::vector<Vec3> out(points.size());
+  ProgressScope progress("normals", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t n = r.begin(); n != r.end(); ++n)
                         out[n] = normal(solid_of[points.objects[n]], spec.world(points.points[n]));
+                      progress.advance(r.size());
                     });
   return out;
 }

@@ -25,6 +25,7 @@
 #include "surface/check_common.hpp"
 #include "surface/local_topology.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/surface/surface.hpp"
 
 namespace vox {
@@ -591,7 +592,9 @@ CheckResult mba_result(std::string name, const Box& box, const std::vector<Point
 std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId object,
                                       const CheckOptions& options) {
   const std::size_t max_examples = static_cast<std::size_t>(std::max(0, options.max_examples));
+  ProgressScope progress("check", 9);  // phases
   const Box box = make_box(scene, object, options.reference);
+  progress.advance();
   const auto& t = detail::nb_tables();
 
   std::vector<PointEval> eval(box.surface.size());
@@ -621,6 +624,7 @@ std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId obj
     evaluate(tbb::blocked_range<std::size_t>(0, eval.size()));
   else
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, eval.size(), 256), evaluate);
+  progress.advance();
   auto flag = [&](std::uint8_t bit) {
     std::vector<std::uint8_t> ok(eval.size());
     for (std::size_t s = 0; s < eval.size(); ++s) ok[s] = (eval[s].ok & bit) != 0;
@@ -644,6 +648,7 @@ std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId obj
     comp_of.resize(box.surface.size());
     for (std::size_t s = 0; s < comp_of.size(); ++s) comp_of[s] = s_label[box.surface[s]];
   }
+  progress.advance();
   CheckResult components[2];
   for (int a = 0; a < 2; ++a) {
     std::unique_ptr<std::int32_t[]> label;
@@ -652,6 +657,7 @@ std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId obj
     components[a] = reference ? check_separating_components_reference(box, alphas[a], max_examples)
                               : check_separating_components(box, alphas[a], comp_of, K, label.get(),
                                                             comps, max_examples);
+    progress.advance();
   }
   out.push_back(tally("mr(26,6)", box, flag(PointEval::Mr26), max_examples, "fail"));
   out.push_back(tally("mr(6,26)", box, flag(PointEval::Mr6), max_examples, "fail"));
@@ -662,12 +668,16 @@ std::vector<CheckResult> check_object(const ClassifiedScene& scene, ObjectId obj
       tally("simple(26,6)", box, flag(PointEval::Simple26), max_examples, "are not simple"));
   out.push_back(
       tally("simple(6,26)", box, flag(PointEval::Simple6), max_examples, "are not simple"));
+  progress.advance();
   out.push_back(check_well_composed(box, kInO, "well_composed(O)", max_examples));
   out.push_back(check_well_composed(box, kInI, "well_composed(I)", max_examples));
+  progress.advance();
   out.push_back(check_tunnels26(box, kInO, "tunnels26", "O", reference, max_examples));
+  progress.advance();
   out.push_back(std::move(components[0]));
   out.push_back(std::move(components[1]));
   out.push_back(check_tunnels26(box, kInI, "i_tunnels26", "I", reference, max_examples));
+  progress.advance();
   return out;
 }
 

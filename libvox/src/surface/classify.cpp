@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/surface/surface.hpp"
 
 namespace vox {
@@ -78,6 +79,7 @@ ClassifiedScene classify(Scene scene, Border border, const ClassifyOptions& opti
         kOffsets26[q].i + static_cast<std::ptrdiff_t>(nx) *
                               (kOffsets26[q].j + static_cast<std::ptrdiff_t>(ny) * kOffsets26[q].k);
   // Each voxel's label depends only on the ids, so slices are independent (deterministic).
+  ProgressScope progress("classify", static_cast<std::uint64_t>(nz));
   tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k != r.end(); ++k)
       for (int j = 0; j < ny; ++j) {
@@ -99,6 +101,7 @@ ClassifiedScene classify(Scene scene, Border border, const ClassifyOptions& opti
           out[i] = is_surface ? Label::Surface : Label::Inside;
         }
       }
+    progress.advance(r.size());
   });
   return ClassifiedScene{std::move(scene), std::move(labels), border};
 }
@@ -108,6 +111,10 @@ LabelGrid2 classify_packed(const PackedScene& scene, Border border) {
   const GridSpec& spec = scene.spec;
   LabelGrid2 labels(spec);
   auto& words = labels.words();
+  std::uint64_t slices = 0;  // of the objects with voxels
+  for (const PackedObject& obj : scene.objects)
+    if (const auto& d = obj.bits.dims(); d[0] > 0 && d[1] > 0 && d[2] > 0) slices += d[2];
+  ProgressScope progress("classify", slices);
   for (const PackedObject& obj : scene.objects) {
     const BoxBits& B = obj.bits;
     const auto& d = B.dims();
@@ -164,6 +171,7 @@ LabelGrid2 classify_packed(const PackedScene& scene, Border border) {
                   .fetch_or(codes >> (64 - sh), std::memory_order_relaxed);
           }
         }
+      progress.advance(r.size());
     });
   }
   return labels;

@@ -24,6 +24,7 @@
 #include "surface/check_common.hpp"
 #include "surface/local_topology.hpp"
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/core/words.hpp"
 #include "vox/surface/surface.hpp"
 
@@ -659,24 +660,33 @@ std::vector<CheckResult> check_object(const PackedScene& scene, const LabelGrid2
     return out;
   }
   const std::size_t max_examples = static_cast<std::size_t>(std::max(0, options.max_examples));
+  ProgressScope progress("check", 8);  // phases
   const Planes P = make_planes(t, labels, object);
+  progress.advance();
   const auto o_word = [&](int j, int k, int w) { return P.O(j, k, w); };
   const auto i_word = [&](int j, int k, int w) { return P.I(j, k, w); };
   std::vector<CheckResult> local = check_local(P, max_examples);
+  progress.advance();
   std::vector<CheckResult> out;
   out.push_back(check_o6_connected(P, max_examples));
+  progress.advance();
   out.push_back(std::move(local[kS26]));
   out.push_back(std::move(local[kS6]));
   std::array<CheckResult, 4> sep = check_separating(P, max_examples);
+  progress.advance();
   out.push_back(std::move(sep[0]));
   out.push_back(std::move(sep[1]));
   for (int c = kMr26; c < kLocalChecks; ++c) out.push_back(std::move(local[c]));
   out.push_back(check_well_composed(P, o_word, "well_composed(O)", max_examples));
+  progress.advance();
   out.push_back(check_well_composed(P, i_word, "well_composed(I)", max_examples));
+  progress.advance();
   out.push_back(check_tunnels26(P, o_word, "tunnels26", "O", max_examples));
+  progress.advance();
   out.push_back(std::move(sep[2]));
   out.push_back(std::move(sep[3]));
   out.push_back(check_tunnels26(P, i_word, "i_tunnels26", "I", max_examples));
+  progress.advance();
   return out;
 }
 

@@ -21,6 +21,7 @@
 
 #include "visibility/accel.hpp"
 #include "visibility/detail.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/visibility/visibility.hpp"
 
 namespace vox {
@@ -585,6 +586,7 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
     Q.steps_table = &*table;
   }
   std::vector<PointVisibility> out(points.size());
+  ProgressScope progress("visibility", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& rg) {
     for (std::size_t n = rg.begin(); n != rg.end(); ++n) {
       const Coord p = points.points[n];
@@ -595,6 +597,7 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
       }
       out[n] = Q.steps_table ? Q.walk_table(p, r) : Q.walk_ray(p, r);
     }
+    progress.advance(rg.size());
   });
   return out;
 }

@@ -2,6 +2,7 @@
 #include "vox/visibility/visibility.hpp"
 
 #include "visibility/detail.hpp"
+#include "vox/core/progress.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -144,9 +145,11 @@ std::vector<PointVisibility> detail::reference_visibility(const ClassifiedScene&
   detail::check_camera(scene, camera);
   const VisibilityIndex index(scene, points, options.rays.model == RayModel::Mixed);
   std::vector<PointVisibility> out(points.size());
+  ProgressScope progress("visibility", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& r) {
     for (std::size_t n = r.begin(); n != r.end(); ++n)
       out[n] = point_visibility(scene, n, points, normals, index, camera, options);
+    progress.advance(r.size());
   });
   return out;
 }

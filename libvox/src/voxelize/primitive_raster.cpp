@@ -26,6 +26,7 @@
 #include <cstring>
 #include <limits>
 
+#include "vox/core/progress.hpp"
 #include "vox/voxelize/voxelize.hpp"
 #include "voxelize/bit_sink.hpp"
 #include "voxelize/methods.hpp"
@@ -349,12 +350,14 @@ void rasterize_rows(const Primitive& primitive, const GridSpec& spec, const Rast
   const RowRaster raster(primitive, spec, lo, hi, options.reference);
   const std::size_t sx = static_cast<std::size_t>(spec.dims[0]);
   const std::size_t sxy = sx * static_cast<std::size_t>(spec.dims[1]);
+  ProgressScope progress("voxelize", static_cast<std::uint64_t>(hi[2] - lo[2] + 1));
   tbb::parallel_for(tbb::blocked_range<int>(lo[2], hi[2] + 1),
                     [&](const tbb::blocked_range<int>& r) {
                       auto sink = make_sink(r.begin(), r.end());
                       for (int k = r.begin(); k != r.end(); ++k)
                         for (int j = lo[1]; j <= hi[1]; ++j)
                           raster.row(j, k, sx * static_cast<std::size_t>(j) + sxy * k, sink);
+                      progress.advance(r.size());
                     });
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "detail/cgal_types.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/voxelize/voxelize.hpp"
 #include "voxelize/bit_sink.hpp"
 #include "voxelize/column_crossing.hpp"
@@ -115,6 +116,7 @@ void rasterize_mesh(const TriangleMesh& mesh_is, const GridSpec& spec, MakeSink&
   const std::size_t sxy = sx * static_cast<std::size_t>(ny);
   // Each slab writes only the voxels of its own slices: the result does not depend on the
   // thread count or the schedule.
+  ProgressScope progress("voxelize", static_cast<std::uint64_t>(nslabs));
   tbb::parallel_for(tbb::blocked_range<int>(0, nslabs, 1), [&](const tbb::blocked_range<int>& r) {
     std::vector<ColumnCrossing> xs;
     std::vector<Crossing> sorted;
@@ -156,6 +158,7 @@ void rasterize_mesh(const TriangleMesh& mesh_is, const GridSpec& spec, MakeSink&
         begin = end;
       }
     }
+    progress.advance(r.size());
   });
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "detail/cgal_types.hpp"
+#include "vox/core/progress.hpp"
 #include "vox/voxelize/voxelize.hpp"
 #include "voxelize/column_crossing.hpp"
 #include "voxelize/methods.hpp"
@@ -163,10 +164,12 @@ Grid3<std::uint8_t> stab_all(const TriangleMesh& mesh_is, const GridSpec& spec) 
   const int klo = std::max(0, stabber.klo()), khi = std::min(spec.dims[2] - 1, stabber.khi());
   if (jlo > jhi || klo > khi) return mask;
   // Each k-slice writes only its own voxels: the result does not depend on the thread count.
+  ProgressScope progress("voxelize", static_cast<std::uint64_t>(khi - klo + 1));
   tbb::parallel_for(tbb::blocked_range<int>(klo, khi + 1), [&](const tbb::blocked_range<int>& r) {
     Stabber::Scratch scratch;
     for (int k = r.begin(); k != r.end(); ++k)
       stabber.stab_slice(k, jlo, jhi, &mask.at({0, 0, k}), scratch);
+    progress.advance(r.size());
   });
   return mask;
 }
@@ -180,6 +183,7 @@ Grid3<std::uint8_t> per_voxel(const TriangleMesh& mesh_is, const GridSpec& spec)
                        " non-manifold faces (per-voxel method needs a closed manifold mesh)");
   const CGAL::Side_of_triangle_mesh<detail::SurfaceMesh, K> side(sm);
   (void)side(Point3(0, 0, 0));  // builds the tree before the parallel loop
+  ProgressScope progress("voxelize", static_cast<std::uint64_t>(spec.dims[2]));
   tbb::parallel_for(tbb::blocked_range<int>(0, spec.dims[2]),
                     [&](const tbb::blocked_range<int>& r) {
                       for (int k = r.begin(); k != r.end(); ++k)
@@ -187,6 +191,7 @@ Grid3<std::uint8_t> per_voxel(const TriangleMesh& mesh_is, const GridSpec& spec)
                           for (int i = 0; i < spec.dims[0]; ++i)
                             if (side(Point3(i, j, k)) != CGAL::ON_UNBOUNDED_SIDE)
                               mask.at({i, j, k}) = 1;
+                      progress.advance(r.size());
                     });
   return mask;
 }
