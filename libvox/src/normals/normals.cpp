@@ -65,7 +65,7 @@ std::string trim(const std::string& s) {
 std::string NormalSpec::name() const {
   switch (kind) {
     case Kind::True:
-      return "true";
+      return phong ? "true:phong" : "true";
     case Kind::ThurmerWuthrich:
       if (is_zh(*this)) return "zh";
       return "tw:r=" + std::to_string(radius) + ",win=" + window_name(window) +
@@ -91,6 +91,12 @@ NormalSpec NormalSpec::parse(const std::string& text) {
   std::set<std::string> allowed;
   if (head == "true") {
     s.kind = Kind::True;
+    if (colon != std::string::npos) {
+      if (trim(tail) != "phong")
+        return fail("'true' takes no parameters, only ':phong' (true:phong); got '" + tail + "'");
+      s.phong = true;
+      return s;
+    }
   } else if (head == "zh") {
     s.kind = Kind::ThurmerWuthrich;
     s.radius = 1;
@@ -107,7 +113,7 @@ NormalSpec NormalSpec::parse(const std::string& text) {
     s.radius = 1;
     allowed = {"r"};
   } else {
-    return fail("unknown estimator '" + head + "' (expected true, zh, tw, pca or cd)");
+    return fail("unknown estimator '" + head + "' (expected true, true:phong, zh, tw, pca or cd)");
   }
   if (colon != std::string::npos && allowed.empty())
     return fail("'" + head + "' takes no parameters, got '" + tail + "'");
@@ -384,10 +390,11 @@ std::vector<Vec3> estimate_normals(const ClassifiedScene& scene, const SurfacePo
   if (spec.kind == NormalSpec::Kind::True) {
     if (!geometry) {
       if (points.size() == 0) return {};
-      throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
+      throw InvalidInput("normals '" + spec.name() +
+                         "' need the source mesh or primitive of object " +
                          std::to_string(points.objects.front()));
     }
-    return TrueNormals(*geometry).normals(scene, points);
+    return TrueNormals(*geometry, spec.phong).normals(scene, points);
   }
   if (spec.radius < 1 || spec.radius > kMaxRadius)
     throw InvalidInput("estimate_normals '" + spec.name() + "': radius outside 1.." +

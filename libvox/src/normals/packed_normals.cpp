@@ -79,10 +79,11 @@ std::vector<Vec3> estimate_normals(const PackedScene& scene, const SurfacePoints
   if (spec.kind == NormalSpec::Kind::True) {
     if (!geometry) {
       if (points.size() == 0) return {};
-      throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
+      throw InvalidInput("normals '" + spec.name() +
+                         "' need the source mesh or primitive of object " +
                          std::to_string(points.objects.front()));
     }
-    return TrueNormals(*geometry).normals(scene.spec, points);
+    return TrueNormals(*geometry, spec.phong).normals(scene.spec, points);
   }
   if (spec.radius < 1 || spec.radius > kMaxRadius)
     throw InvalidInput("estimate_normals '" + spec.name() + "': radius outside 1.." +

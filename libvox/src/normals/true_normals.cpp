@@ -3,6 +3,8 @@
 // AABB tree, with angle-weighted pseudo-normals on edges and vertices (Bærentzen & Aanæs,
 // "Signed distance computation using the angle weighted pseudonormal", TVCG 2005), or the
 // analytic gradient of a primitive. The only CGAL translation unit of the normals module.
+// `true:phong` interpolates the corner normals of vox::corner_normals (computed by the OpenMesh
+// translation unit, libvox/src/mesh/openmesh_tools.cpp) over the same closest features.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -21,6 +23,7 @@
 #include "detail/cgal_types.hpp"
 #include "vox/core/error.hpp"
 #include "vox/core/progress.hpp"
+#include "vox/mesh/remesh.hpp"
 #include "vox/normals/normals.hpp"
 
 namespace vox {
@@ -81,12 +84,23 @@ struct MeshSolid {
   double tie_separation = 0;                  ///< 1e-4 × diagonal
   TriangleList triangles;
   std::unique_ptr<TriangleTree> tree;
+  // true:phong only (empty otherwise).
+  std::vector<std::array<Vec3, 3>> corner_n;        ///< per face: corner normals
+  std::vector<std::array<double, 3>> corner_angle;  ///< per face: angle at each corner
+  std::vector<std::vector<int>> edge_faces;         ///< per edge: its faces
+  std::vector<std::vector<int>> vertex_faces;       ///< per vertex: its faces
 
-  MeshSolid(const TriangleMesh& m, const std::string& name);
+  MeshSolid(const TriangleMesh& m, const std::string& name, bool phong);
+
+  /// The true:phong normal of a closest feature at closest point x (zero when it sums to 0).
+  Vec3 phong_face(std::size_t f, const std::array<double, 3>& l) const;
+  Vec3 phong_edge(int e, const Vec3& x) const;
+  Vec3 phong_vertex(int v) const;
 };
 
-MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name) {
-  const std::string who = "normals 'true': mesh '" + name + "'";
+MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name, bool phong) {
+  const std::string who =
+      std::string("normals '") + (phong ? "true:phong" : "true") + "': mesh '" + name + "'";
   if (m.V.cols() != 3 || m.F.cols() != 3 || m.F.rows() == 0)
     throw InvalidInput(who + " has no faces or is not #V×3 / #F×3");
   V.resize(m.num_vertices());
@@ -119,6 +133,10 @@ MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name) {
   std::vector<Vec3> edge_sum;
   vertex_n.assign(V.size(), Vec3::Zero());
   std::vector<Vec3> vertex_first(V.size(), Vec3::Zero());
+  if (phong) {
+    corner_angle.assign(F.size(), {0, 0, 0});
+    vertex_faces.resize(V.size());
+  }
   for (std::size_t f = 0; f < F.size(); ++f) {
     const Vec3 &a = V[F[f][0]], &b = V[F[f][1]], &c = V[F[f][2]];
     const Vec3 cr = (b - a).cross(c - a);
@@ -132,12 +150,20 @@ MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name) {
       const auto key = std::minmax(u, w);
       auto [it, inserted] = edge_id.emplace(key, static_cast<int>(edge_sum.size()));
       if (inserted) edge_sum.push_back(Vec3::Zero());
+      if (phong) {
+        if (inserted) edge_faces.emplace_back();
+        edge_faces[it->second].push_back(static_cast<int>(f));
+      }
       face_edge[f][i] = it->second;
       edge_sum[it->second] += n;
       // Angle of the face at vertex i (Bærentzen–Aanæs weight).
       const Vec3 e1 = V[u] - V[F[f][i]], e2 = V[w] - V[F[f][i]];
       const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
       vertex_n[F[f][i]] += angle * n;
+      if (phong) {
+        corner_angle[f][i] = angle;
+        vertex_faces[F[f][i]].push_back(static_cast<int>(f));
+      }
       if (vertex_first[F[f][i]] == Vec3::Zero()) vertex_first[F[f][i]] = n;
     }
     if (area2 > 0) {
@@ -155,9 +181,39 @@ MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name) {
     const double len = edge_sum[e].norm();
     edge_n[e] = len > 0 ? Vec3(edge_sum[e] / len) : Vec3::Zero();
   }
+  if (phong) {
+    try {
+      corner_n = corner_normals(m, kCreaseAngleDegrees, name);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("normals 'true:phong': " + std::string(e.what()) + "; use 'true'");
+    }
+  }
   tree = std::make_unique<TriangleTree>(triangles.begin(), triangles.end());
   tree->build();
   tree->accelerate_distance_queries();  // built now, so concurrent const queries are safe
+}
+
+Vec3 MeshSolid::phong_face(std::size_t f, const std::array<double, 3>& l) const {
+  const Vec3 s = l[0] * corner_n[f][0] + l[1] * corner_n[f][1] + l[2] * corner_n[f][2];
+  const double len = s.norm();
+  return len > 0 ? Vec3(s / len) : Vec3::Zero();
+}
+
+Vec3 MeshSolid::phong_edge(int e, const Vec3& x) const {
+  Vec3 s = Vec3::Zero();
+  for (const int f : edge_faces[e])
+    s += phong_face(f, closest_on_triangle(x, V[F[f][0]], V[F[f][1]], V[F[f][2]]).l);
+  const double len = s.norm();
+  return len > 0 ? Vec3(s / len) : Vec3::Zero();
+}
+
+Vec3 MeshSolid::phong_vertex(int v) const {
+  Vec3 s = Vec3::Zero();
+  for (const int f : vertex_faces[v])
+    for (int i = 0; i < 3; ++i)
+      if (F[f][i] == v) s += corner_angle[f][i] * corner_n[f][i];
+  const double len = s.norm();
+  return len > 0 ? Vec3(s / len) : Vec3::Zero();
 }
 
 struct Solid {
@@ -168,19 +224,22 @@ struct Solid {
 }  // namespace
 
 struct TrueNormals::Impl {
+  bool phong = false;
   std::vector<Solid> solids;
   std::vector<int> solid_of;
   std::vector<std::string> names;
 };
 
-TrueNormals::TrueNormals(const SceneGeometry& geometry) : m_impl(std::make_unique<Impl>()) {
+TrueNormals::TrueNormals(const SceneGeometry& geometry, bool phong)
+    : m_impl(std::make_unique<Impl>()) {
+  m_impl->phong = phong;
   m_impl->solid_of = geometry.solid_of;
   for (const SceneInput& in : geometry.solids) {
     Solid s;
     if (const auto* prim = std::get_if<Primitive>(&in.solid))
       s.primitive = *prim;
     else
-      s.mesh = std::make_unique<MeshSolid>(std::get<TriangleMesh>(in.solid), in.name);
+      s.mesh = std::make_unique<MeshSolid>(std::get<TriangleMesh>(in.solid), in.name, phong);
     m_impl->solids.push_back(std::move(s));
     m_impl->names.push_back(in.name);
   }
@@ -189,6 +248,10 @@ TrueNormals::TrueNormals(const SceneGeometry& geometry) : m_impl(std::make_uniqu
       throw InvalidInput("normals 'true': object " + std::to_string(id) + " refers to solid " +
                          std::to_string(geometry.solid_of[id]) + " of " +
                          std::to_string(geometry.solids.size()));
+}
+
+bool TrueNormals::phong() const {
+  return m_impl->phong;
 }
 
 TrueNormals::~TrueNormals() = default;
@@ -281,6 +344,16 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
       feat = {Feature::Vertex, v};
       n = m.vertex_n[v];
     }
+    if (m_impl->phong) {
+      Vec3 smooth;
+      if (feat.first == Feature::Face)
+        smooth = m.phong_face(c.face, c.c.l);
+      else if (feat.first == Feature::Edge)
+        smooth = m.phong_edge(feat.second, c.c.point);
+      else
+        smooth = m.phong_vertex(feat.second);
+      if (smooth != Vec3::Zero()) n = smooth;  // else the feature's `true` normal
+    }
     if (std::find(features.begin(), features.end(), feat) != features.end()) continue;
     if (features.empty()) {
       q.normal = n;
@@ -311,8 +384,8 @@ std::vector<Vec3> TrueNormals::normals(const GridSpec& spec, const SurfacePoints
     if (checked[id]) continue;
     checked[id] = true;
     if (id >= solid_of.size() || solid_of[id] < 0)
-      throw InvalidInput("normals 'true' need the source mesh or primitive of object " +
-                         std::to_string(id));
+      throw InvalidInput(std::string("normals '") + (m_impl->phong ? "true:phong" : "true") +
+                         "' need the source mesh or primitive of object " + std::to_string(id));
   }
   std::vector<Vec3> out(points.size());
   ProgressScope progress("normals", points.size());

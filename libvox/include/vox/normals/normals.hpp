@@ -17,7 +17,9 @@
 namespace vox {
 
 /// Which estimator, with its parameters. Text form (CLI, configs, result tables):
-///   "true" | "zh" | "tw" | "tw:r=3,win=ball,w=gauss" | "pca:r=3" | "cd" ...
+///   "true" | "true:phong" | "zh" | "tw" | "tw:r=3,win=ball,w=gauss" | "pca:r=3" | "cd" ...
+/// true:phong is Kind::True with `phong` set (TrueNormals below): wherever the code asks for
+/// the source geometry of `true`, it asks for it for true:phong too.
 /// tw parameters: r (radius in voxels, default 2), win ∈ {cube, ball} (default cube),
 /// w ∈ {one, inv, hat, gauss} (default one; hat = max(0, 1 − d/(r+1)); gauss = exp(−d²/(2σ²))
 /// with σ = r/2). zh ≡ tw:r=1,win=cube,w=one.
@@ -29,7 +31,9 @@ struct NormalSpec {
   int radius = 2;
   Window window = Window::Cube;
   Weight weight = Weight::One;
-  /// Canonical name with every parameter, e.g. "tw:r=2,win=cube,w=one", "zh", "true".
+  bool phong = false;  ///< Kind::True only: "true:phong" (smooth corner normals interpolated)
+  /// Canonical name with every parameter, e.g. "tw:r=2,win=cube,w=one", "zh", "true",
+  /// "true:phong".
   std::string name() const;
   /// \throws InvalidInput naming the bad part.
   static NormalSpec parse(const std::string& text);
@@ -56,7 +60,8 @@ struct NormalSpec {
 ///   ball is used instead (a fallback).
 /// - cd:r: central differences (χ(p−e_a) − χ(p+e_a)) of p's object's indicator χ smoothed by a
 ///   Gaussian (σ = r/2, truncated to the cube of radius r, normalized).
-/// - true: TrueNormals below, world position of each voxel centre.
+/// - true: TrueNormals below, world position of each voxel centre; true:phong: the same with
+///   TrueNormals(geometry, true) (on primitives identical to true).
 std::vector<Vec3> estimate_normals(const ClassifiedScene& scene, const SurfacePoints& points,
                                    const NormalSpec& spec, const SceneGeometry* geometry = nullptr);
 
@@ -92,13 +97,27 @@ Vec3 tw_object_sum(const ClassifiedScene& scene, Coord p, const NormalSpec& spec
 /// 1e-4 × diagonal apart; e.g. a point inside a box on the bisector of an edge) are averaged:
 /// normalize(Σ of their distinct normals), as Primitive::normal does for a box. Primitives use
 /// Primitive::normal. Thread safety: every const member is safe to call concurrently.
+///
+/// `phong` (estimator "true:phong"): the smooth surface a tessellation stands for. Each mesh
+/// also gets its corner normals (vox::corner_normals, vox/mesh/remesh.hpp: angle-weighted
+/// vertex normals of the fan around each vertex, not smoothed across creases of more than
+/// kCreaseAngleDegrees, walked on OpenMesh's half-edge structure), and the normal of a closest
+/// feature is interpolated from them instead: a face, barycentrically, normalize(Σ l_i·c_i)
+/// over its corners; an edge, normalize(Σ over its faces of that interpolation at the closest
+/// point); a vertex, normalize(Σ over its faces of angle·corner normal). On flat-faced meshes
+/// (every edge a crease or flat) this is exactly the `true` normal up to rounding; on a
+/// tessellated sphere it is close to the sphere's normal. Primitives are exact geometry: their
+/// normal is Primitive::normal either way. \throws InvalidInput (constructor) for a mesh that
+/// is non-manifold, inconsistently oriented or has duplicate faces ("normals 'true:phong':
+/// mesh 'NAME': <defects> ..."): use `true` for those.
 class TrueNormals {
  public:
-  explicit TrueNormals(const SceneGeometry& geometry);
+  explicit TrueNormals(const SceneGeometry& geometry, bool phong = false);
   ~TrueNormals();
   TrueNormals(TrueNormals&&) noexcept;
   TrueNormals& operator=(TrueNormals&&) noexcept;
 
+  bool phong() const;  ///< constructed for "true:phong"
   enum class Feature { Analytic, Face, Edge, Vertex };
   struct Query {
     Vec3 normal = Vec3::Zero();           ///< outward unit normal
@@ -128,8 +147,9 @@ class TrueNormals {
 
 /// estimate_normals for a packed scene: bit-for-bit the vectors (and stats) estimate_normals
 /// returns on the dense form of the scene. `tw` / `zh`: the same fixed-point window sum over
-/// points empty for p's object and the same fallback, read from the object's bit box. `true`:
-/// TrueNormals(*geometry).normals(scene.spec, points). Parallel (TBB), deterministic.
+/// points empty for p's object and the same fallback, read from the object's bit box. `true`
+/// and `true:phong`: TrueNormals(*geometry, spec.phong).normals(scene.spec, points). Parallel
+/// (TBB), deterministic.
 /// \throws InvalidInput for `pca` and `cd` ("normals 'pca:r=3' need the dense scene"), a
 /// radius outside 1..16, `true` without geometry, points outside the grid or whose object is not
 /// in the scene.
