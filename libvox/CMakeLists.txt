@@ -82,3 +82,6 @@ function(vox_write_package_config)
     INSTALL_DESTINATION ${VOX_INSTALL_CMAKEDIR})
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL vox_write_package_config)
+
+# The Python module (pybind11; skipped with a message when pybind11-dev is missing).
+add_subdirectory(python)

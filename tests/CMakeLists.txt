@@ -67,3 +67,8 @@ add_test(NAME examples.find_package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/check_examples.cmake)
 set_tests_properties(examples.find_package PROPERTIES LABELS "examples;install" TIMEOUT 900
                      RUN_SERIAL TRUE)
+
+# The Python module's pytest suites (tests/python; only when libvox/python built the module).
+if(TARGET vox_python)
+  add_subdirectory(python)
+endif()
