@@ -27,14 +27,17 @@ void ViewArgs::add_to(CLI::App& app) {
   app.add_option("--criterion", criterion,
                  "Grazing-hit criterion: strict | tangent | halfspace (the paper's) | skip:K")
       ->capture_default_str();
-  app.add_option("--rays", rays,
-                 "Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (26, then 6 "
-                 "where 26 is blocked) | mixed-6s")
+  app.add_option(
+         "--rays", rays,
+         "Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (the 6-ray with "
+         "26-steps where the 3x3x3 block is empty: the same hits, fewer steps) | mixed-6s "
+         "(mixed, supercover ties)")
       ->capture_default_str();
-  app.add_option("--normals", normals,
-                 "Normal estimator: auto (true when the scene has its meshes or primitives, "
-                 "else tw:r=2, as configs) | true | zh | "
-                 "tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | pca[:r=R] | cd")
+  app.add_option(
+         "--normals", normals,
+         "Normal estimator: auto (true when the scene has its meshes or primitives, "
+         "else tw:r=2, as configs) | true | true:phong (mesh vertex normals interpolated) | zh | "
+         "tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | pca[:r=R] | cd")
       ->capture_default_str();
   app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
 }
