@@ -66,5 +66,6 @@ Runner add_run(CLI::App& app);
 Runner add_merge(CLI::App& app);
 Runner add_convert(CLI::App& app);  // cmd_convert.cpp
 Runner add_export(CLI::App& app);   // cmd_convert.cpp
+Runner add_mesh(CLI::App& app);     // cmd_mesh.cpp
 
 }  // namespace vox::cli

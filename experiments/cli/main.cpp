@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   reg(vox::cli::add_merge(app));
   reg(vox::cli::add_convert(app));
   reg(vox::cli::add_export(app));
+  reg(vox::cli::add_mesh(app));
   reg(vox::cli::add_conjecture(app));
   reg(vox::cli::add_view(app));
   try {
