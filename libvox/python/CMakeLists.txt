@@ -10,20 +10,21 @@ find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)  # uses the Python3 found above
 endif()
-# A sanitizer or fuzzer build cannot load into an uninstrumented python3: off there by default.
-set(vox_python_default OFF)
-if(pybind11_FOUND AND NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize" AND NOT VOX_BUILD_FUZZ)
-  set(vox_python_default ON)
+if(NOT pybind11_FOUND)
+  message(STATUS "libvox Python module: skipped (pybind11 or the Python headers not found: "
+                 "Debian pybind11-dev, python3-dev)")
+  return()
+endif()
+# On by default where pybind11 is found, except in a sanitizer or fuzzer build (the module
+# cannot load into an uninstrumented python3 there).
+set(vox_python_default ON)
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize" OR VOX_BUILD_FUZZ)
+  set(vox_python_default OFF)
 endif()
 option(VOX_BUILD_PYTHON "Build the Python module libvox (needs pybind11-dev, python3-dev)"
        ${vox_python_default})
 if(NOT VOX_BUILD_PYTHON)
   message(STATUS "libvox Python module: off (VOX_BUILD_PYTHON=OFF)")
-  return()
-endif()
-if(NOT pybind11_FOUND)
-  message(STATUS "libvox Python module: skipped (pybind11 not found: Debian pybind11-dev, "
-                 "python3-dev)")
   return()
 endif()
 message(STATUS "libvox Python module: on (pybind11 ${pybind11_VERSION}, Python ${Python3_VERSION})")

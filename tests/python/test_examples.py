@@ -1,0 +1,41 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The Python examples (libvox/examples/python) run as a user runs them and succeed."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+from conftest import SHARED_MESHES, SOURCE_DIR
+
+EXAMPLES = SOURCE_DIR / "libvox" / "examples" / "python"
+
+
+def run_example(name, *args, cwd=None):
+    env = dict(os.environ, MPLBACKEND="Agg")
+    r = subprocess.run([sys.executable, str(EXAMPLES / name), *map(str, args)], env=env, cwd=cwd,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, f"{name} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}"
+    return r.stdout
+
+
+@pytest.mark.skipif(not (SHARED_MESHES / "bunny.obj").exists(), reason="../shared/meshes absent")
+def test_quickstart_writes_the_figure(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "quickstart.png"
+    text = run_example("quickstart.py", SHARED_MESHES / "bunny.obj", "--res", "64", "-o", out)
+    assert "visible" in text and "agrees with the exact reference" in text
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10000
+
+
+def test_fig6_sweep_reproduces_the_committed_rows():
+    text = run_example("fig6_sweep.py")
+    assert "every row identical" in text
+    assert text.count("columns identical") == 12
+
+
+def test_witnesses_recheck():
+    text = run_example("witness_recheck.py")
+    lines = [l for l in text.splitlines() if "->" in l]
+    assert lines and all(l.endswith("re-checked") for l in lines)
