@@ -16,7 +16,8 @@
 //   vox_labels:=object-id | class
 //   <blank line>, then the samples, x fastest.
 // Read: types int8..uint32/int64/uint64 (values must be 0..65535), encodings raw, gzip (gz),
-// ascii (text, txt); `spacings` or a diagonal `space directions` with one spacing for the
+// ascii (text, txt); `endian` little or big (required for multi-byte binary samples, checked
+// whenever present); `spacings` or a diagonal `space directions` with one spacing for the
 // three axes (libvox grids are isotropic); no detached data files, line or byte skips.
 #include <algorithm>
 #include <cctype>
@@ -144,7 +145,7 @@ std::string format_nrrd(const VoxelValues& v, bool compress, const Reporter& fai
     append_double(out, s.origin[a]);
   }
   out += ")\nkinds: domain domain domain\n";
-  if (wide) out += "endian: little\n";
+  out += "endian: little\n";  // meaningful for uint16 only; written always (docs/formats.md)
   out += compress ? "encoding: gzip\n" : "encoding: raw\n";
   out += std::string("vox_labels:=") + labels_name(v.labels) + "\n\n";
   std::string bytes;
@@ -260,8 +261,10 @@ VoxelValues parse_nrrd(std::string_view data, const Reporter& fail) {
   }
 
   const std::string& enc = get("encoding");
+  // `endian` is required for multi-byte binary samples; when present it must be valid.
   bool big = false;
-  if (type.bytes > 1 && enc != "ascii" && enc != "text" && enc != "txt") {
+  const bool binary_multibyte = type.bytes > 1 && enc != "ascii" && enc != "text" && enc != "txt";
+  if (binary_multibyte || fields.count("endian")) {
     const std::string& e = get("endian");
     if (e == "big")
       big = true;

@@ -113,13 +113,33 @@ std::string to_string(VolumeFormat f) {
   return "?";
 }
 
+const std::vector<VolumeFormat>& volume_formats() {
+  static const std::vector<VolumeFormat> all = {VolumeFormat::Vol, VolumeFormat::Binvox,
+                                                VolumeFormat::Nrrd, VolumeFormat::Vti,
+                                                VolumeFormat::Raw};
+  return all;
+}
+
+std::string volume_extension(VolumeFormat f) {
+  std::string e = ".";
+  e += to_string(f);  // an append: GCC 12 warns falsely (-Wrestrict) on "." + string
+  return e;
+}
+
+std::vector<std::string> volume_extensions() {
+  std::vector<std::string> out;
+  for (VolumeFormat f : volume_formats()) out.push_back(volume_extension(f));
+  return out;
+}
+
+bool volume_format_compresses(VolumeFormat f) {
+  return f == VolumeFormat::Vol || f == VolumeFormat::Nrrd || f == VolumeFormat::Vti;
+}
+
 std::optional<VolumeFormat> volume_format_from_extension(const fs::path& path) {
   const std::string e = detail::lower_ext(path);
-  if (e == ".vol") return VolumeFormat::Vol;
-  if (e == ".binvox") return VolumeFormat::Binvox;
-  if (e == ".nrrd") return VolumeFormat::Nrrd;
-  if (e == ".vti") return VolumeFormat::Vti;
-  if (e == ".raw") return VolumeFormat::Raw;
+  for (VolumeFormat f : volume_formats())
+    if (e == volume_extension(f)) return f;
   return std::nullopt;
 }
 
@@ -251,7 +271,7 @@ std::vector<std::string> write_volume(const fs::path& path, const Scene& scene,
       write_file_atomic(path, detail::format_nrrd(v, options.compress, fail));
       break;
     case VolumeFormat::Vti:
-      write_file_atomic(path, detail::format_vti(v, fail));
+      write_file_atomic(path, detail::format_vti(v, options.compress, fail));
       break;
     case VolumeFormat::Raw: {
       std::string side;

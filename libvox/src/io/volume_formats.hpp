@@ -32,7 +32,7 @@ std::string format_vol(const VoxelValues& v, bool compress, const Reporter& fail
 std::string format_binvox(const VoxelValues& v, std::vector<std::string>& notes,
                           const Reporter& fail);
 std::string format_nrrd(const VoxelValues& v, bool compress, const Reporter& fail);
-std::string format_vti(const VoxelValues& v, const Reporter& fail);
+std::string format_vti(const VoxelValues& v, bool compress, const Reporter& fail);
 /// Data bytes; `sidecar` receives the JSON header.
 std::string format_raw(const VoxelValues& v, std::string& sidecar, const Reporter& fail);
 

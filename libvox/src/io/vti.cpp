@@ -4,7 +4,10 @@
 // Written: version 1.0, LittleEndian, header_type UInt64, one Piece, voxels as cells:
 //   WholeExtent="0 nx 0 ny 0 nz", Origin = corner of voxel (0,0,0) = origin − h/2, Spacing h,
 //   CellData arrays `object` (UInt8/UInt16, ids) and optionally `label` (UInt8: 0 empty,
-//   1 surface, 2 inside), raw appended data.
+//   1 surface, 2 inside), raw appended data; with compression (VolumeWriteOptions::compress)
+//   compressor="vtkZLibDataCompressor" and each array zlib-compressed in blocks of 1 MiB
+//   (VTK's layout: UInt64 words blocks, block size, last block size (0: full), the compressed
+//   sizes, then the blocks).
 // Read: CellData or PointData (point samples are voxel centres), formats ascii, binary
 // (base64) and appended (raw or base64), compressor absent or vtkZLibDataCompressor, header
 // UInt32 or UInt64, Little or BigEndian, integer or integral float arrays of one component,
@@ -649,7 +652,32 @@ void fill_values(const ChosenArrays& chosen, const ArrayContext& ctx, VoxelValue
 
 }  // namespace
 
-std::string format_vti(const VoxelValues& v, const Reporter& fail) {
+namespace {
+
+/// One array's appended payload: the UInt64 length word and the bytes, or (compress) VTK's
+/// zlib block header and the compressed blocks.
+void append_payload(std::string& appended, const std::string& bytes, bool compress,
+                    const Reporter& fail) {
+  if (!compress) {
+    put_le<std::uint64_t>(appended, bytes.size());
+    appended += bytes;
+    return;
+  }
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  const std::size_t blocks = (bytes.size() + kBlock - 1) / kBlock;
+  std::vector<std::string> z(blocks);
+  for (std::size_t b = 0; b < blocks; ++b)
+    z[b] = deflate_bytes(std::string_view(bytes).substr(b * kBlock, kBlock), ZFormat::Zlib, fail);
+  put_le<std::uint64_t>(appended, blocks);
+  put_le<std::uint64_t>(appended, kBlock);
+  put_le<std::uint64_t>(appended, bytes.size() % kBlock);
+  for (const auto& c : z) put_le<std::uint64_t>(appended, c.size());
+  for (const auto& c : z) appended += c;
+}
+
+}  // namespace
+
+std::string format_vti(const VoxelValues& v, bool compress, const Reporter& fail) {
   const GridSpec& s = v.spec;
   const bool wide = max_value(v) > 255;
   const bool with_object = v.labels == VolumeLabels::ObjectId;
@@ -663,40 +691,41 @@ std::string format_vti(const VoxelValues& v, const Reporter& fail) {
   append_double(hs, s.h);
   const std::string ext = "0 " + std::to_string(s.dims[0]) + " 0 " + std::to_string(s.dims[1]) +
                           " 0 " + std::to_string(s.dims[2]);
-  const std::uint64_t n = s.size();
   std::string out =
       "<?xml version=\"1.0\"?>\n"
       "<!-- libvox volume: one cell per voxel (docs/formats.md) -->\n"
       "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-      "header_type=\"UInt64\">\n"
-      "  <ImageData WholeExtent=\"" +
-      ext + "\" Origin=\"" + origin + "\" Spacing=\"" + hs + " " + hs + " " + hs +
-      "\">\n    <Piece Extent=\"" + ext + "\">\n      <CellData Scalars=\"" +
-      (with_object ? "object" : "label") + "\">\n";
+      "header_type=\"UInt64\"";
+  if (compress) out += " compressor=\"vtkZLibDataCompressor\"";
+  out += ">\n  <ImageData WholeExtent=\"" + ext + "\" Origin=\"" + origin + "\" Spacing=\"" + hs +
+         " " + hs + " " + hs + "\">\n    <Piece Extent=\"" + ext +
+         "\">\n      <CellData Scalars=\"" + (with_object ? "object" : "label") + "\">\n";
   std::string appended;
   if (with_object) {
     out += std::string("        <DataArray type=\"") + (wide ? "UInt16" : "UInt8") +
            "\" Name=\"object\" NumberOfComponents=\"1\" format=\"appended\" offset=\"0\"/>\n";
-    put_le<std::uint64_t>(appended, n * (wide ? 2 : 1));
+    std::string bytes;
+    bytes.reserve(v.values.size() * (wide ? 2 : 1));
     for (std::uint16_t x : v.values) {
       if (wide)
-        put_le<std::uint16_t>(appended, x);
+        put_le<std::uint16_t>(bytes, x);
       else
-        appended.push_back(static_cast<char>(x));
+        bytes.push_back(static_cast<char>(x));
     }
+    append_payload(appended, bytes, compress, fail);
   }
   if (v.classes || !with_object) {
     out +=
         "        <DataArray type=\"UInt8\" Name=\"label\" NumberOfComponents=\"1\" "
         "format=\"appended\" offset=\"" +
         std::to_string(appended.size()) + "\"/>\n";
-    put_le<std::uint64_t>(appended, n);
+    std::string bytes;
     if (with_object)
-      appended.append(reinterpret_cast<const char*>(v.classes->data()), v.classes->size());
+      bytes.assign(reinterpret_cast<const char*>(v.classes->data()), v.classes->size());
     else
-      for (std::uint16_t x : v.values) appended.push_back(static_cast<char>(x));
+      for (std::uint16_t x : v.values) bytes.push_back(static_cast<char>(x));
+    append_payload(appended, bytes, compress, fail);
   }
-  (void)fail;
   out += "      </CellData>\n    </Piece>\n  </ImageData>\n  <AppendedData encoding=\"raw\">\n   _";
   out += appended;
   out += "\n  </AppendedData>\n</VTKFile>\n";

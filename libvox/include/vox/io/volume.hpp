@@ -32,6 +32,18 @@ enum class VolumeLabels { ObjectId, Class };
 
 std::string to_string(VolumeFormat f);  ///< "vol", "binvox", "nrrd", "vti", "raw"
 
+/// Every volume format, in the order above.
+const std::vector<VolumeFormat>& volume_formats();
+/// The extensions written and recognised, with the dot, in the order of volume_formats():
+/// ".vol", ".binvox", ".nrrd", ".vti", ".raw".
+std::vector<std::string> volume_extensions();
+/// The extension of `f` (".vol", ...).
+std::string volume_extension(VolumeFormat f);
+/// True for the formats with a compressed form (VolumeWriteOptions::compress): .vol (Version
+/// 3, zlib), NRRD (gzip encoding), .vti (vtkZLibDataCompressor); .binvox (run-length already)
+/// and raw have none.
+bool volume_format_compresses(VolumeFormat f);
+
 /// Format from the file extension (.vol .binvox .nrrd .nhdr is not supported .vti .raw).
 std::optional<VolumeFormat> volume_format_from_extension(const std::filesystem::path& path);
 /// Format from the first bytes ("Center-"/"X:" .vol header, "#binvox", "NRRD000", "<?xml" or
@@ -41,7 +53,9 @@ std::optional<VolumeFormat> volume_format_from_magic(std::string_view head);
 std::optional<VolumeFormat> detect_volume_format(const std::filesystem::path& path);
 
 struct VolumeWriteOptions {
-  bool compress = false;                         ///< .vol Version 3, NRRD gzip; ignored elsewhere
+  /// .vol Version 3, NRRD gzip, .vti zlib blocks; ignored by .binvox and raw (front ends refuse
+  /// it there: volume_format_compresses).
+  bool compress = false;
   VolumeLabels labels = VolumeLabels::ObjectId;  ///< what the voxel values mean
   const Grid3<Label>* classes = nullptr;         ///< required for Class; .vti adds it as `label`
 };
