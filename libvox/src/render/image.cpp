@@ -178,6 +178,37 @@ RgbImage crop_magnify(const RgbImage& img, int x0, int y0, int w, int h, int fac
   return out;
 }
 
+RgbImage add_legend(const RgbImage& image, const std::vector<LegendEntry>& entries) {
+  if (entries.empty()) return image;
+  constexpr int pad = 6, row_h = 14, square = 9, gap = 4, spacing = 12;
+  auto entry_width = [&](const LegendEntry& e) { return square + gap + text_width(e.label); };
+  int width = image.width;
+  for (const auto& e : entries) width = std::max(width, entry_width(e) + 2 * pad);
+  // Place the entries: (row, x) each.
+  std::vector<std::pair<int, int>> at;
+  int row = 0, x = pad;
+  for (const auto& e : entries) {
+    const int w = entry_width(e);
+    if (x > pad && x + w > width - pad) ++row, x = pad;
+    at.emplace_back(row, x);
+    x += w + spacing;
+  }
+  const int strip = pad + (row + 1) * row_h + pad / 2;
+  RgbImage out(width, image.height + strip);
+  for (int y = 0; y < image.height; ++y)
+    for (int xx = 0; xx < image.width; ++xx) out.set(xx, y, image.at(xx, y));
+  for (std::size_t n = 0; n < entries.size(); ++n) {
+    const int x0 = at[n].second, y0 = image.height + pad + at[n].first * row_h;
+    for (int dy = 0; dy < square; ++dy)
+      for (int dx = 0; dx < square; ++dx) {
+        const bool edge = dx == 0 || dy == 0 || dx == square - 1 || dy == square - 1;
+        out.set(x0 + dx, y0 + dy, edge ? Rgb{60, 60, 60} : entries[n].colour);
+      }
+    draw_text(out, x0 + square + gap, y0 + 1, entries[n].label, {0, 0, 0});
+  }
+  return out;
+}
+
 RgbImage compose_panels(const std::vector<RgbImage>& panels,
                         const std::vector<std::string>& captions, int cols,
                         const std::string& title) {

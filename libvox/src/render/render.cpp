@@ -86,7 +86,7 @@ RgbImage render_error_overlay(const DepthImage& image, const Camera& camera, con
                               const SurfacePoints& points,
                               const std::vector<PointVisibility>& visibility,
                               const std::vector<std::uint8_t>& exact,
-                              const std::vector<std::uint8_t>& intrusion) {
+                              const std::vector<std::uint8_t>& intrusion, double mark_px) {
   if (visibility.size() != points.size() || exact.size() != points.size() ||
       (!intrusion.empty() && intrusion.size() != points.size()))
     throw InvalidInput("render_error_overlay: per-point arrays differ in length");
@@ -97,18 +97,33 @@ RgbImage render_error_overlay(const DepthImage& image, const Camera& camera, con
     img.pixels[o] = img.pixels[o + 1] = img.pixels[o + 2] = faded;
   }
   const ImageFrame& f = image.frame;
+  const double half = 0.5 * std::max(mark_px, 0.0);
   auto mark = [&](std::size_t n, Rgb c) {
     const Vec3 uvd = camera.project(spec.world(points.points[n]));
     if (auto px = f.pixel_of(uvd.x(), uvd.y())) img.set(px->first, px->second, c);
+    const auto [x, y] = f.to_pixel(uvd.x(), uvd.y());
+    const int x0 = static_cast<int>(std::ceil(x - half - 0.5));
+    const int x1 = static_cast<int>(std::ceil(x + half - 0.5)) - 1;
+    const int y0 = static_cast<int>(std::ceil(y - half - 0.5));
+    const int y1 = static_cast<int>(std::ceil(y + half - 0.5)) - 1;
+    for (int yy = std::max(y0, 0); yy <= std::min(y1, f.height - 1); ++yy)
+      for (int xx = std::max(x0, 0); xx <= std::min(x1, f.width - 1); ++xx) img.set(xx, yy, c);
   };
   for (std::size_t n = 0; n < points.size(); ++n) {
     const bool vis = visibility[n].state == PointState::Visible;
-    if (vis && !exact[n]) mark(n, {220, 30, 30});
-    if (!vis && exact[n]) mark(n, {40, 70, 230});
+    if (vis && !exact[n]) mark(n, kFalsePositiveColour);
+    if (!vis && exact[n]) mark(n, kFalseNegativeColour);
   }
   for (std::size_t n = 0; n < intrusion.size(); ++n)
-    if (intrusion[n]) mark(n, {230, 0, 230});
+    if (intrusion[n]) mark(n, kIntrusionColour);
   return img;
+}
+
+std::vector<LegendEntry> error_overlay_legend() {
+  return {{kFalsePositiveColour, "false positive"},
+          {kFalseNegativeColour, "false negative"},
+          {kIntrusionColour, "intrusion"},
+          {{200, 200, 200}, "exact image (grey)"}};
 }
 
 }  // namespace vox

@@ -45,6 +45,17 @@ int text_width(const std::string& text, int scale = 1);
 /// Nearest-neighbour magnification of the rectangle [x0, x0+w) × [y0, y0+h) by `factor`.
 RgbImage crop_magnify(const RgbImage& image, int x0, int y0, int w, int h, int factor);
 
+/// One entry of a colour legend: a filled square of `colour` and its label.
+struct LegendEntry {
+  Rgb colour;
+  std::string label;
+};
+
+/// `image` with a legend strip added below it: one 9×9 square (with a dark outline) and label
+/// (5×7 font) per entry, left to right, wrapped into rows of at most the image's width (an entry
+/// wider than that gets a row of its own and widens the image). Entries keep their order.
+RgbImage add_legend(const RgbImage& image, const std::vector<LegendEntry>& entries);
+
 /// Grid of panels (rows × cols, row-major `panels`), each with a caption above it; panels of
 /// different sizes are centred in their cell. An optional title runs across the top.
 RgbImage compose_panels(const std::vector<RgbImage>& panels,

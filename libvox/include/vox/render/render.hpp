@@ -36,13 +36,23 @@ RgbImage render_visible_points(const GridSpec& spec, const SurfacePoints& points
 /// (central differences of the depth map).
 RgbImage render_depth_image(const DepthImage& image, const Camera& camera);
 
-/// Error overlay: the exact image faded to grey, then per point, at its pixel: false
-/// positives red, false negatives blue, intrusions magenta
-/// (drawn last; `intrusion` per point, may be empty).
+/// Colours of the error overlay's marks.
+inline constexpr Rgb kFalsePositiveColour{220, 30, 30};  ///< decided visible, not exactly visible
+inline constexpr Rgb kFalseNegativeColour{40, 70, 230};  ///< exactly visible, decided not
+inline constexpr Rgb kIntrusionColour{230, 0, 230};      ///< cross-object or hidden-sheet intrusion
+
+/// Error overlay: the exact image faded to grey, then per point a square mark of side `mark_px`
+/// pixels centred at its projection (the pixels whose centre it covers, as SplatOptions; at
+/// least the pixel containing the projection): false positives red, false negatives blue,
+/// intrusions magenta (drawn last; `intrusion` per point, may be empty).
 RgbImage render_error_overlay(const DepthImage& image, const Camera& camera, const GridSpec& spec,
                               const SurfacePoints& points,
                               const std::vector<PointVisibility>& visibility,
                               const std::vector<std::uint8_t>& exact,
-                              const std::vector<std::uint8_t>& intrusion);
+                              const std::vector<std::uint8_t>& intrusion, double mark_px = 1.0);
+
+/// The legend of render_error_overlay (for add_legend): FP, FN, intrusion, and the grey of the
+/// exact image where the decision agrees or no point projects.
+std::vector<LegendEntry> error_overlay_legend();
 
 }  // namespace vox
