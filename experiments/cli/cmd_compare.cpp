@@ -4,11 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "common.hpp"
+#include "outputs.hpp"
 #include "visible.hpp"
 #include "vox/io/points.hpp"
 #include "vox/metrics/metrics.hpp"
@@ -20,19 +22,19 @@ namespace vox::cli {
 namespace {
 
 struct ReferenceArgs {
-  std::string reference = "mesh";
+  std::string reference;  ///< empty: mesh, cubes for a volume (resolve_reference)
   double pixels_per_voxel = 1.0;
+  CLI::Option* pixels_option = nullptr;
   MetricsOptions metrics;
-  void add_to(CLI::App& app) {
+  void add_to(CLI::App& app, const char* pixels_help) {
     app.add_option("--reference", reference,
-                   "Exact reference: mesh (the source meshes / primitives) or cubes (union of "
-                   "the closed voxel cubes; works for volume files)")
-        ->check(CLI::IsMember({"mesh", "cubes"}))
-        ->capture_default_str();
-    app.add_option("--pixels-per-voxel", pixels_per_voxel,
-                   "Image resolution of the exact depth image")
-        ->check(CLI::Range(0.05, 16.0))
-        ->capture_default_str();
+                   "Exact reference: mesh (the source meshes / primitives; the default) or cubes "
+                   "(union of the closed voxel cubes; the default, and the only one, for volume "
+                   "files)")
+        ->check(CLI::IsMember({"mesh", "cubes"}));
+    pixels_option = app.add_option("--pixels-per-voxel", pixels_per_voxel, pixels_help)
+                        ->check(CLI::Range(0.05, 16.0))
+                        ->capture_default_str();
     app.add_option("--tau-image", metrics.tau_image_px, "τ for uncovered_fn, in pixels")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
@@ -65,13 +67,15 @@ struct Reference {
   const ExactSolids& solids() const { return ref->solids(); }
 };
 
-Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const ReferenceArgs& a) {
+/// The exact reference `kind` ("mesh" or "cubes") of the view: per-point visibility, the depth
+/// image on `frame` and, with `fine`, the 2×2-refined image compare's coverage samples.
+Reference compute_reference(const LoadedScene& ls, const ViewResult& r, const std::string& kind,
+                            const ImageFrame& frame, bool fine) {
   Reference out;
-  const ImageFrame frame = default_frame(ls.spec(), *r.camera, a.pixels_per_voxel);
-  out.ref = std::make_unique<ExactReference>(ls, parse_reference(a.reference));
+  out.ref = std::make_unique<ExactReference>(ls, parse_reference(kind));
   out.exact = out.ref->visible(*r.camera);
   out.image = out.ref->depth(*r.camera, frame);
-  out.fine = out.ref->depth(*r.camera, frame.refined(2));
+  if (fine) out.fine = out.ref->depth(*r.camera, frame.refined(2));
   return out;
 }
 
@@ -97,19 +101,27 @@ Runner add_compare(CLI::App& app) {
   auto json = std::make_shared<std::string>();
   args->add_to(*sub, false);
   view->add_to(*sub);
-  ref->add_to(*sub);
-  sub->add_option("--json", *json, "Also write the metrics as JSON to this file");
+  ref->add_to(*sub, "Image resolution of the exact depth image (pixels per voxel)");
+  sub->add_option("--json", *json,
+                  "Also write the metrics as JSON to FILE (.json); '-': the JSON alone on stdout")
+      ->type_name("FILE|-");
   return [=]() {
-    LoadedScene ls = load_scene(*args);
+    check_json_output("--json", *json);
+    const std::string reference = resolve_reference("--reference", ref->reference, args->sources);
+    view->validate();
+    const bool text = *json != "-";  // with --json -, stdout holds the JSON alone
+    LoadedScene ls = load_scene(*args, text);
     const ViewResult r = compute_view(ls, *view);
-    print_view_summary(r);
+    if (text) print_view_summary(r);
     Stopwatch sw;
-    const Reference e = compute_reference(ls, r, *ref);
+    const ImageFrame frame = default_frame(ls.spec(), *r.camera, ref->pixels_per_voxel);
+    const Reference e = compute_reference(ls, r, reference, frame, true);
     const Metrics m =
         compute_metrics(ls.spec(), *r.points, r.visibility, e.exact, e.image, e.solids(), *r.camera,
                         ref->metrics, e.fine ? &*e.fine : nullptr);
-    std::printf("reference %s (%.3f s)\n%s", ref->reference.c_str(), sw.seconds(),
-                m.to_lines().c_str());
+    if (text)
+      std::printf("reference %s (%.3f s)\n%s", reference.c_str(), sw.seconds(),
+                  m.to_lines().c_str());
     if (!json->empty()) {
       nlohmann::ordered_json js;
       js["scene"] = ls.description();
@@ -117,11 +129,11 @@ Runner add_compare(CLI::App& app) {
       js["criterion"] = r.criterion.name();
       js["rays"] = to_string(r.rays);
       js["normals"] = r.normal_spec.name();
-      js["reference"] = ref->reference;
+      js["reference"] = reference;
       js["metrics"] = nlohmann::ordered_json::parse(m.to_json());
-      write_file_atomic(*json,
+      write_json_output(*json,
                         js.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-      std::printf("wrote %s\n", json->c_str());
+      if (text) std::printf("wrote %s\n", json->c_str());
     }
     return 0;
   };
@@ -135,44 +147,107 @@ Runner add_render(CLI::App& app) {
   auto ref = std::make_shared<ReferenceArgs>();
   auto out = std::make_shared<std::string>();
   auto mode = std::make_shared<std::string>("points");
-  auto splat = std::make_shared<double>(1.0);
+  auto splat = std::make_shared<double>(0.0);
+  auto size = std::make_shared<int>(512);
   auto crop = std::make_shared<std::vector<int>>();
   args->add_to(*sub, false);
   view->add_to(*sub);
-  ref->add_to(*sub);
-  sub->add_option("-o,--output", *out, "Output PNG")->required();
+  ref->add_to(*sub,
+              "Exact pixels per voxel instead of --size (1: one pixel per voxel, the depth "
+              "image of compare)");
+  auto* size_opt =
+      sub->add_option("--size", *size,
+                      "Pixels on the long side of each image (the grid's projection; default "
+                      "512)")
+          ->check(CLI::Range(16, 8192))
+          ->capture_default_str();
+  size_opt->excludes(ref->pixels_option);
+  sub->add_option("-o,--output", *out, "Output image (.png)")->required();
   sub->add_option("--image", *mode,
-                  "points (visible points), exact (reference image), panel (both side by side), "
-                  "overlay (errors: FP red, FN blue, intrusions magenta)")
+                  "points (visible points), exact (reference image), panel (both side by side, "
+                  "with an object legend), overlay (errors: FP red, FN blue, intrusions "
+                  "magenta, with a legend)")
       ->check(CLI::IsMember({"points", "exact", "panel", "overlay"}))
       ->capture_default_str();
-  sub->add_option("--splat", *splat, "Splat size in pixels")->check(CLI::Range(0.1, 16.0));
-  sub->add_option("--crop", *crop, "Also show a magnified crop X,Y,W,H,FACTOR (pixels)")
+  sub->add_option("--splat", *splat,
+                  "Splat (and overlay mark) size in pixels (default: one voxel, the pixels per "
+                  "voxel, at least 1)")
+      ->check(CLI::Range(0.1, 64.0));
+  sub->add_option("--crop", *crop,
+                  "Also show a magnified crop X,Y,W,H,FACTOR (pixels of the image, which must "
+                  "hold the rectangle)")
       ->delimiter(',')
       ->expected(5);
   return [=]() {
+    check_output_path("-o", *out, {".png"});
+    const std::string reference = resolve_reference("--reference", ref->reference, args->sources);
+    view->validate();
+    auto crop_text = [&] {
+      std::string t;
+      for (int v : *crop) {
+        if (!t.empty()) t += ',';
+        t += std::to_string(v);
+      }
+      return t;
+    };
+    if (!crop->empty()) {
+      const auto& c = *crop;
+      if (c[0] < 0 || c[1] < 0 || c[2] < 1 || c[3] < 1 || c[4] < 1 || c[4] > 64)
+        throw UsageError("--crop " + crop_text() +
+                         ": X,Y >= 0, W,H >= 1 and FACTOR in 1..64 expected");
+    }
     LoadedScene ls = load_scene(*args);
+    // The frame before any view work: --pixels-per-voxel as given, or the scale that makes the
+    // long side --size pixels (the frame grows linearly with it).
+    ImageFrame frame;
+    double ppv = ref->pixels_per_voxel;  // = one voxel's footprint in pixels (default_frame)
+    {
+      const Camera camera = view->camera(ls.spec());
+      if (ref->pixels_option->count() == 0) {
+        const ImageFrame unit = default_frame(ls.spec(), camera, 1.0);
+        ppv = static_cast<double>(*size) / std::max(unit.width, unit.height);
+      }
+      frame = default_frame(ls.spec(), camera, ppv);
+      if (!crop->empty()) {
+        const auto& c = *crop;
+        if (c[0] + c[2] > frame.width || c[1] + c[3] > frame.height)
+          throw UsageError("--crop " + crop_text() + ": outside the " +
+                           std::to_string(frame.width) + " x " + std::to_string(frame.height) +
+                           " pixel image (X+W <= " + std::to_string(frame.width) +
+                           ", Y+H <= " + std::to_string(frame.height) + ")");
+      }
+    }
+    // Splats and marks cover one voxel's footprint (perspective: at the look-at point).
+    const double mark = *splat > 0 ? *splat : std::max(1.0, std::min(ppv, 64.0));
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);
-    const ImageFrame frame = default_frame(ls.spec(), *r.camera, ref->pixels_per_voxel);
     SplatOptions so;
-    so.splat_px = *splat;
+    so.splat_px = mark;
     const RgbImage points =
         render_visible_points(ls.spec(), *r.points, r.normals, r.visibility, *r.camera, frame, so);
     RgbImage img = points;
     std::vector<RgbImage> panels;
     std::vector<std::string> captions;
+    std::vector<LegendEntry> legend;
     if (*mode != "points") {
-      const Reference e = compute_reference(ls, r, *ref);
+      const Reference e = compute_reference(ls, r, reference, frame, false);
       const RgbImage exact = render_depth_image(e.image, *r.camera);
       if (*mode == "exact") img = exact;
-      if (*mode == "overlay")
+      if (*mode == "overlay") {
         img = render_error_overlay(e.image, *r.camera, ls.spec(), *r.points, r.visibility, e.exact,
-                                   intrusion_flags(ls, r, e, ref->metrics));
+                                   intrusion_flags(ls, r, e, ref->metrics), mark);
+        legend = error_overlay_legend();
+      }
       if (*mode == "panel") {
         panels = {points, exact};
         captions = {r.criterion.name() + ", " + to_string(r.rays) + "-rays",
-                    "exact (" + ref->reference + ")"};
+                    "exact (" + reference + ")"};
+        for (const auto& o : ls.objects()) {
+          std::string label = std::to_string(o.id);
+          label += ' ';
+          label += o.name;
+          legend.push_back({object_colour(o.id), label});
+        }
       }
     }
     if (!crop->empty()) {
@@ -190,6 +265,7 @@ Runner add_render(CLI::App& app) {
     } else if (!panels.empty()) {
       img = compose_panels(panels, captions, static_cast<int>(panels.size()));
     }
+    img = add_legend(img, legend);
     write_png(*out, img);
     std::printf("wrote %s (%d x %d)\n", out->c_str(), img.width, img.height);
     return 0;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common.hpp"
+#include "outputs.hpp"
 #include "visible.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/io/voxel_mesh.hpp"
@@ -30,7 +31,9 @@ Runner add_convert(CLI::App& app) {
                   "OUT: the volume to write, format by extension")
       ->required()
       ->expected(2);
-  sub->add_flag("--compress", *compress, ".vol Version 3 (zlib), NRRD gzip encoding");
+  sub->add_flag("--compress", *compress,
+                ".vol Version 3 (zlib), NRRD gzip encoding, .vti zlib blocks (refused for "
+                ".binvox and .raw)");
   sub->add_option("--labels", *labels,
                   "Voxel values: object-id (0 empty, ids) or class (0 empty, 1 surface, "
                   "2 inside; --border decides); .vti always adds the class array 'label'")
@@ -41,22 +44,11 @@ Runner add_convert(CLI::App& app) {
   return [=]() {
     args->sources = {io->at(0)};
     *out = io->at(1);
+    const VolumeFormat fmt = check_volume_output("OUT", *out, *format, *compress);
     LoadedScene ls = load_scene(*args);
-    VolumeWriteOptions o;
-    o.compress = *compress;
-    o.labels = *labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;
-    std::optional<VolumeFormat> f;
-    for (VolumeFormat c : {VolumeFormat::Vol, VolumeFormat::Binvox, VolumeFormat::Nrrd,
-                           VolumeFormat::Vti, VolumeFormat::Raw})
-      if (to_string(c) == *format) f = c;
-    const VolumeFormat fmt =
-        f ? *f : volume_format_from_extension(*out).value_or(VolumeFormat::Vol);
-    if (!f && !volume_format_from_extension(*out))
-      throw InvalidInput(*out +
-                         ": unknown volume extension (.vol, .binvox, .nrrd, .vti, .raw) "
-                         "and no --format");
-    if (o.labels == VolumeLabels::Class || fmt == VolumeFormat::Vti) o.classes = &ls.dense().labels;
-    const auto notes = write_volume(*out, ls.dense().scene, o, fmt);
+    const VolumeLabels labels_kind =
+        *labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;
+    const auto notes = write_scene_volume(*out, ls, fmt, labels_kind, *compress);
     const GridSpec& g = ls.spec();
     std::printf("grid %d x %d x %d, voxel size %.6g, objects %zu\n", g.dims[0], g.dims[1],
                 g.dims[2], g.h, ls.objects().size());
@@ -87,7 +79,27 @@ Runner add_export(CLI::App& app) {
   sub->add_option("--object", *object, "Only this object id (0: all)")->check(CLI::Range(0, 65535));
   sub->add_flag("--ascii", *ascii, "ASCII PLY (default: binary little-endian)");
   return [=]() {
+    check_output_path("-o", *out, {".off", ".obj", ".ply"});
+    if (*colour == "state" && view->ortho.empty() && view->persp.empty())
+      throw UsageError(
+          "--color state: needs a camera (--ortho DX,DY,DZ or --persp EX,EY,EZ[,...])");
+    view->validate(false);
     LoadedScene ls = load_scene(*args);
+    if (*object != 0) {
+      bool found = false, contiguous = true;
+      std::string ids;
+      for (std::size_t n = 0; n < ls.objects().size(); ++n) {
+        const int id = ls.objects()[n].id;
+        found = found || id == *object;
+        contiguous = contiguous && id == static_cast<int>(n) + 1;
+        if (!ids.empty()) ids += ", ";
+        ids += std::to_string(id);
+      }
+      if (contiguous && ls.objects().size() > 2) ids = "1.." + std::to_string(ls.objects().size());
+      if (!found)
+        throw UsageError("--object " + std::to_string(*object) + ": no such object (ids " +
+                         (ids.empty() ? std::string("none") : ids) + "; 0: all)");
+    }
     const VoxelMesh mesh = boundary_mesh(ls.dense().scene, static_cast<ObjectId>(*object));
     if (mesh.quads.empty()) throw InvalidInput(*out + ": no face to write (empty object?)");
     VoxelMeshWriteOptions o;

@@ -354,12 +354,14 @@ Runner add_view(CLI::App& app) {
   view->add_to(*sub);
   sub->add_option("-o,--output", *out, "Output page (.html)")->required();
   return [=]() {
+    check_output_path("-o", *out, {".html", ".htm"});
     const std::string src = args->sources.at(0);
     if (fs::is_directory(src)) {
       write_witness_view(src, *out);
     } else if (is_points_ply(src)) {
       view_points_ply(src, *out);
     } else {
+      view->validate();
       LoadedScene ls = load_scene(*args);
       const ViewResult r = compute_view(ls, *view);
       print_view_summary(r);

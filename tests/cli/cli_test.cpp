@@ -199,7 +199,7 @@ TEST(CliVisible, PlyHasOneRowPerSurfacePointAndConsistentStates) {
 }
 
 TEST(CliCheck, ReportsEveryCheckAsJson) {
-  const RunResult r = vox("check paper:two-cuboids --res 20 --json");
+  const RunResult r = vox("check paper:two-cuboids --res 20 --json -");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j.at("scene").is_string());

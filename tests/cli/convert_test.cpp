@@ -94,8 +94,8 @@ TEST_F(ConvertCli, BadVolumesGiveOneLineAndNoOutput) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
   EXPECT_FALSE(fs::exists(p("out.vti")));
   const RunOut u = vox("convert " + p("a.vol") + " " + p("out.xyz"));
-  EXPECT_EQ(u.status, 1);
-  EXPECT_NE(u.err.find("unknown volume extension"), std::string::npos) << u.err;
+  EXPECT_EQ(u.status, 2);  // a usage error, found before the input is read
+  EXPECT_NE(u.err.find("unsupported extension .xyz"), std::string::npos) << u.err;
 }
 
 TEST_F(ConvertCli, ExportWritesClosedColouredMeshes) {
