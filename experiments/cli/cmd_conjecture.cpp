@@ -21,7 +21,8 @@ namespace vox::cli {
 
 namespace fs = std::filesystem;
 
-void write_witness_view(const fs::path& dir, const fs::path& out);  // cmd_view.cpp
+void write_witness_view(const fs::path& dir, const fs::path& out);         // cmd_view.cpp
+void prepare_out_folder(const std::string& option, const fs::path& path);  // cmd_run.cpp
 
 namespace {
 
@@ -103,6 +104,7 @@ Runner add_conjecture(CLI::App& app) {
     if (!a->merge.empty()) {
       const fs::path out = a->out.empty() ? fs::path("results") / cfg.name : fs::path(a->out);
       std::vector<fs::path> dirs(a->merge.begin(), a->merge.end());
+      prepare_out_folder("--out", out);
       conjecture::merge_study(
           cfg, out, dirs, [cfg](const conjecture::WitnessFiles& w) { write_witness_rays(w, cfg); });
       std::printf("merged %zu shard folders -> %s\n", dirs.size(), out.string().c_str());
@@ -115,6 +117,7 @@ Runner add_conjecture(CLI::App& app) {
     opt.shard_count = a->shard.count;
     opt.force = a->force;
     opt.progress = !a->quiet;
+    prepare_out_folder("--out", opt.out);
     opt.witness_hook = [cfg](const conjecture::WitnessFiles& w) { write_witness_rays(w, cfg); };
     const conjecture::StudyReport rep = conjecture::run_study(cfg, opt);
     for (const auto& n : rep.notes)

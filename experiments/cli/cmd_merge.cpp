@@ -13,6 +13,8 @@
 
 namespace vox::cli {
 
+void prepare_out_folder(const std::string& option, const std::filesystem::path& path);  // cmd_run
+
 Runner add_merge(CLI::App& app) {
   auto* sub = app.add_subcommand("merge", "Join shard folders of `vox run --shard` into OUT");
   auto out = std::make_shared<std::string>();
@@ -23,6 +25,7 @@ Runner add_merge(CLI::App& app) {
   sub->add_flag("--no-plots", *no_plots, "Do not run experiments/plot.py");
   return [=]() {
     std::vector<std::filesystem::path> d(dirs->begin(), dirs->end());
+    prepare_out_folder("OUT", *out);
     harness::merge_shards(*out, d, !*no_plots);
     std::printf("merged %zu shard folders -> %s\n", d.size(), out->c_str());
     return 0;

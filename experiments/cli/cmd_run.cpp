@@ -3,7 +3,10 @@
 // a canonical name such as paper-fig6) into results/<name>/. Without CONFIG: the main job,
 // paper-fig6, paper-fig7 and normals. The work is done by experiments/harness (runner.hpp).
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +27,19 @@ struct RunArgs {
 };
 
 }  // namespace
+
+/// Create the output folder `path` of `option` (and its parents) before any work.
+/// \throws UsageError "OPTION PATH: cannot create folder (REASON)" or "...: folder is not
+/// writable". Also used by `vox conjecture`.
+void prepare_out_folder(const std::string& option, const std::filesystem::path& path) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec || !std::filesystem::is_directory(path))
+    throw UsageError(option + " " + path.string() + ": cannot create folder (" +
+                     (ec ? ec.message() : std::string("not a folder")) + ")");
+  if (::access(path.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(option + " " + path.string() + ": folder is not writable");
+}
 
 Runner add_run(CLI::App& app) {
   auto* sub = app.add_subcommand(
@@ -62,6 +78,7 @@ Runner add_run(CLI::App& app) {
       opt.force = a->force;
       opt.plots = !a->no_plots;
       opt.progress = !a->quiet;
+      prepare_out_folder("--out", opt.out);
       const harness::RunReport rep = harness::run_experiment(cfg, opt);
       for (const auto& n : rep.notes) std::printf("note: %s\n", n.c_str());
       std::printf("%s: %zu cells (%zu computed, %zu already finished) in %.1f s -> %s\n",

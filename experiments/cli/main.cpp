@@ -17,6 +17,7 @@
 #include "common.hpp"
 #include "progress_sink.hpp"
 #include "visible.hpp"
+#include "vox/core/file.hpp"
 
 namespace vox::cli {
 Runner add_conjecture(CLI::App& app);  // cmd_conjecture.cpp
@@ -46,6 +47,7 @@ std::string version_text() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vox::install_interrupt_cleanup();  // SIGINT/SIGTERM remove temporary files (vox/core/file.hpp)
   CLI::App app{"vox — visible points of discrete surfaces (Thürmer, Pousset, Braquelaire 2000)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", version_text(), "Print the version and exit");

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "camera_option.hpp"
 #include "sweep.hpp"
+#include "camera_option.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "../harness/run_info.hpp"
 #include "../harness/text_util.hpp"  // Stopwatch
@@ -636,12 +639,57 @@ struct Tables {
     load_rows(dir / "cases.csv", kCaseHeader, cases);
     load_rows(dir / "disagreements.csv", kDisHeader, dis);
   }
+  /// shapes.csv last: it is the completion marker (a shape is finished when it has a row
+  /// there), so a run killed between the renames leaves extra case rows of unfinished shapes,
+  /// which load() drops, never a finished shape without its cases.
   void write(const fs::path& dir) const {
-    write_rows(dir / "shapes.csv", kShapeHeader, shapes);
-    write_rows(dir / "cases.csv", kCaseHeader, cases);
     write_rows(dir / "disagreements.csv", kDisHeader, dis);
+    write_rows(dir / "cases.csv", kCaseHeader, cases);
+    write_rows(dir / "shapes.csv", kShapeHeader, shapes);
+  }
+  /// Drop the rows of shapes not in `wanted` and of shapes that are not finished: no row in
+  /// shapes.csv, or not as many case rows as the shape has views, or not as many
+  /// disagreement rows as its cases count through_inside and blocked26 points (a folder
+  /// written otherwise than by write(), e.g. by an older vox). Returns how many shapes of
+  /// shapes.csv were dropped as incomplete (they are recomputed).
+  std::size_t keep_finished(const std::set<std::size_t>& wanted) {
+    static const std::size_t views_col = column(kShapeHeader, "views");
+    static const std::size_t ti_col = column(kCaseHeader, "through_inside");
+    static const std::size_t b26_col = column(kCaseHeader, "blocked26");
+    std::size_t incomplete = 0;
+    for (auto it = shapes.begin(); it != shapes.end();) {
+      const std::size_t order = it->first;
+      bool ok = wanted.count(order) && it->second.size() == 1;
+      if (ok) {
+        const auto c = cases.find(order);
+        const std::size_t have = c == cases.end() ? 0 : c->second.size();
+        std::size_t rare = 0;
+        if (c != cases.end())
+          for (const auto& r : c->second) rare += std::stoul(r[ti_col]) + std::stoul(r[b26_col]);
+        const auto d = dis.find(order);
+        const std::size_t listed = d == dis.end() ? 0 : d->second.size();
+        const bool complete = have == std::stoul(it->second[0][views_col]) && listed == rare;
+        if (!complete) ++incomplete;
+        ok = complete;
+      }
+      it = ok ? std::next(it) : shapes.erase(it);
+    }
+    for (auto* m : {&cases, &dis})
+      for (auto it = m->begin(); it != m->end();)
+        it = shapes.count(it->first) ? std::next(it) : m->erase(it);
+    return incomplete;
+  }
+  static std::size_t column(const std::vector<std::string>& header, const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::logic_error(std::string("no column ") + name);
+    return static_cast<std::size_t>(it - header.begin());
   }
 };
+
+/// The files of a sweep folder, the completion marker first (removed before meta.json is
+/// rewritten for another sweep, so no kill can leave old rows under the new meta.json).
+const std::vector<std::string> kSweepFiles = {"shapes.csv",    "cases.csv",  "disagreements.csv",
+                                              "witnesses.csv", "summary.md", "thickness.csv"};
 
 /// The witness pass over a finished folder: per (hypothesis, kind) the
 /// `witnesses_per_kind` (key witnesses.per_kind) disagreements on the smallest shapes (voxels,
@@ -780,27 +828,47 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   fs::create_directories(opt.out);
   const harness::SweepMeta meta = sweep_meta(cfg, all.size(), shard);
 
+  if (const std::size_t n = harness::remove_stale_temporaries(opt.out))
+    rep.notes.push_back("removed " + std::to_string(n) + " temporary file" + (n > 1 ? "s" : "") +
+                        " of an interrupted run from " + opt.out.string());
   Tables tab;
+  bool resume = false;
   if (!opt.force && fs::is_regular_file(opt.out / "shapes.csv")) {
     if (harness::same_sweep(harness::read_meta(opt.out), meta)) {
       tab.load(opt.out);
+      resume = true;
     } else {
       rep.notes.push_back((opt.out / "shapes.csv").string() +
                           " was written by another build, config or shard: recomputing");
     }
   }
+  if (!resume)
+    for (const auto& f : kSweepFiles) fs::remove(opt.out / f);
   harness::write_meta(opt.out, meta);
   // Drop rows of shapes that are not finished (an interrupted run) or not in this list.
-  std::set<std::size_t> wanted(mine.begin(), mine.end());
-  for (auto* m : {&tab.shapes, &tab.cases, &tab.dis})
-    for (auto it = m->begin(); it != m->end();)
-      it = (!wanted.count(it->first) || !tab.shapes.count(it->first)) ? m->erase(it) : ++it;
+  const std::set<std::size_t> wanted(mine.begin(), mine.end());
+  if (const std::size_t n = tab.keep_finished(wanted))
+    rep.notes.push_back(std::to_string(n) + " shape" + (n > 1 ? "s" : "") + " of " +
+                        (opt.out / "shapes.csv").string() +
+                        " without all their cases (an interrupted run): recomputed");
 
+  // SIGINT / SIGTERM (install_interrupt_cleanup) end the run after the current shape, once
+  // the finished shapes are saved.
+  std::optional<DeferInterrupts> defer(std::in_place);
+  // Finished shapes are saved every 5 s (VOX_CONJECTURE_FLUSH_SECONDS overrides: the resume
+  // tests save after every shape), on a signal and at the end.
+  double flush_seconds = 5.0;
+  if (const char* f = std::getenv("VOX_CONJECTURE_FLUSH_SECONDS")) flush_seconds = std::atof(f);
   harness::Progress progress(mine.size(), opt.progress);
   Stopwatch work, since_flush;
   std::size_t k = 0;
   for (std::size_t order : mine) {
     ++k;
+    if (interrupt_requested()) {
+      progress.done();
+      tab.write(opt.out);
+      finish_interrupt();  // ends the program (status 128 + signal)
+    }
     if (tab.shapes.count(order)) {
       ++rep.skipped;
       continue;
@@ -822,7 +890,7 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
     if (!rows.dis.empty()) tab.dis[order] = rows.dis;
     tab.shapes[order] = {rows.shape};
     ++rep.computed;
-    if (since_flush.seconds() > 5.0) {
+    if (since_flush.seconds() >= flush_seconds) {
       tab.write(opt.out);
       since_flush = Stopwatch();
     }
@@ -830,6 +898,8 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   progress.cell(mine.size(), "done", rep.computed, work.seconds());
   progress.done();
   tab.write(opt.out);
+  defer.reset();
+  finish_interrupt();  // a signal during the last shape: saved above
   for (const auto& [o, rs] : tab.cases) rep.cases += rs.size();
   if (!shard.sharded() && !rep.stopped_by_time) {
     rep.witnesses = write_witnesses(cfg, opt.out, opt.witness_hook, opt.progress);

@@ -12,11 +12,13 @@
 #include <sstream>
 
 #include "build_info.hpp"
+#include "ray_pairs.hpp"
 #include "vox/camera/camera.hpp"
 #include "vox/io/volume.hpp"
 #include "vox/mesh/primitive.hpp"
 #include "vox/normals/normals.hpp"
 #include "vox/ray/discrete_ray.hpp"
+#include "vox/scene/load.hpp"
 #include "vox/visibility/visibility.hpp"
 #include "yaml_util.hpp"
 
@@ -30,6 +32,23 @@ std::uint64_t fnv1a64(const std::string& text) {
     h ^= c;
     h *= 0x100000001b3ull;
   }
+  return h;
+}
+
+std::uint64_t fnv1a64_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path.string() + ": cannot read");
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    const std::streamsize n = in.gcount();
+    for (std::streamsize i = 0; i < n; ++i) {
+      h ^= static_cast<unsigned char>(buf[static_cast<std::size_t>(i)]);
+      h *= 0x100000001b3ull;
+    }
+  }
+  if (in.bad()) throw IoError(path.string() + ": read failed");
   return h;
 }
 
@@ -102,7 +121,7 @@ fs::path resolve_path(const Ctx& c, const std::string& p) {
 /// Canonical text of one axis value (also used for `where` filters).
 std::string canonical(const Ctx& c, const std::string& axis, const YAML::Node& n,
                       const std::string& key) {
-  if (axis == "resolution") return std::to_string(c.integer(n, key, 1, 4096));
+  if (axis == "resolution") return std::to_string(c.integer(n, key, 1, kMaxResolution));
   if (axis == "voxel_size" || axis == "tau_image_px" || axis == "tau_depth_voxels")
     return fmt_num(c.positive(n, key));
   if (axis == "border") {
@@ -737,7 +756,102 @@ Config parse_config(const std::string& text, const std::string& filename, const 
   return cfg;
 }
 
+// --- what a cell reads ----------------------------------------------------------------------
+
+namespace {
+
+std::string exact_num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string exact_vec(const Vec3& v) {
+  return exact_num(v.x()) + "," + exact_num(v.y()) + "," + exact_num(v.z());
+}
+
+/// "file NAME SIZE HASH" of an input file: its name (the extension picks the reader) and its
+/// content, not its folder (the key of a committed result does not depend on the checkout).
+std::string file_identity(const fs::path& p, std::map<fs::path, std::string>& cache) {
+  auto it = cache.find(p);
+  if (it != cache.end()) return it->second;
+  std::string id = "file " + p.filename().string();
+  std::error_code ec;
+  if (fs::is_regular_file(p, ec))
+    id += " " + std::to_string(fs::file_size(p)) + " " + hex64(fnv1a64_file(p));
+  else
+    id += " missing";
+  return cache.emplace(p, id).first->second;
+}
+
+const char* solid_kind(SolidSpec::Kind k) {
+  switch (k) {
+    case SolidSpec::Kind::Mesh:
+      return "mesh";
+    case SolidSpec::Kind::Ball:
+      return "ball";
+    case SolidSpec::Kind::Box:
+      return "box";
+    case SolidSpec::Kind::Ellipsoid:
+      return "ellipsoid";
+    case SolidSpec::Kind::Torus:
+      return "torus";
+    case SolidSpec::Kind::Cylinder:
+      return "cylinder";
+  }
+  return "?";
+}
+
+std::string cell_inputs(const Config& cfg, const Cell& cell,
+                        std::map<fs::path, std::string>& files) {
+  std::string s;
+  auto line = [&](const std::string& l) { s.append(l).append("\n"); };
+  const SceneSpec& sc = cfg.scene(cell.get("scene"));
+  line("scene.builtin=" + sc.builtin);
+  if (!sc.volume.empty()) line("scene.volume=" + file_identity(sc.volume, files));
+  for (const SolidSpec& so : sc.solids) {
+    std::string l = std::string("scene.solid=") + solid_kind(so.kind) + " name=" + so.name;
+    if (so.kind == SolidSpec::Kind::Mesh)
+      l += " " + file_identity(so.path, files) + " scale=" + exact_vec(so.scale);
+    l += " rotation=";
+    for (int i = 0; i < 9; ++i) l += (i ? "," : "") + exact_num(so.rotation(i / 3, i % 3));
+    l += " translate=" + exact_vec(so.translate);
+    if (so.kind != SolidSpec::Kind::Mesh)
+      l += " centre=" + exact_vec(so.centre) + " size=" + exact_vec(so.size);
+    line(l);
+  }
+  line(std::string("scene.allow_open=") + (sc.allow_open ? "1" : "0"));
+  line(std::string("scene.allow_self_intersections=") + (sc.allow_self_intersections ? "1" : "0"));
+  line("grid.padding=" + std::to_string(cfg.padding));
+  if (cfg.has_cameras) {
+    const CameraSpec& cs = cfg.camera(cell.get("camera"));
+    std::string l = std::string("camera=") + (cs.perspective ? "persp " : "ortho ") +
+                    exact_vec(cs.vec) + " up=" + exact_vec(cs.up) + " fov=" + exact_num(cs.fov) +
+                    " distance=" + exact_num(cs.distance);
+    if (cs.look_at) l += " look_at=" + exact_vec(*cs.look_at);
+    line(l);
+    line("metrics.coverage_refine=" + std::to_string(cfg.coverage_refine));
+    line("metrics.pixels_per_voxel=" + exact_num(cfg.metrics_pixels_per_voxel));
+    line("metrics.mesh_detail=" + std::to_string(cfg.mesh_detail));
+    line(std::string("images=") + (cfg.images.cells ? "cells " : "") +
+         (cfg.images.exact ? "exact " : "") + (cfg.images.errors ? "errors " : "") +
+         "pixels_per_voxel=" + exact_num(cfg.images.pixels_per_voxel) +
+         " splat_px=" + exact_num(cfg.images.splat_px));
+    if (is_ray_pair_cell(cfg, cell))
+      line("ray_pairs=" + cfg.ray_pairs.first + "," + cfg.ray_pairs.second);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string cell_inputs(const Config& config, const Cell& cell) {
+  std::map<fs::path, std::string> files;
+  return cell_inputs(config, cell, files);
+}
+
 std::vector<Cell> expand(const Config& config) {
+  std::map<fs::path, std::string> files;  // identities of the input files, each read once
   // Groups of axes that vary together: zipped groups, else one axis each; ordered by the
   // position of their first axis in the sweep.
   std::vector<std::vector<std::size_t>> groups;
@@ -786,7 +900,9 @@ std::vector<Cell> expand(const Config& config) {
         cell.label += (cell.label.empty() ? "" : " ") + ax.name + "=" + v;
       }
     }
-    cell.key = hex64(fnv1a64(canon));
+    // The key covers everything the row depends on: the parameters and what the cell reads
+    // of the rest of the config (resume reuses a row only under the same key).
+    cell.key = hex64(fnv1a64(canon + "--\n" + cell_inputs(config, cell, files)));
     if (cell.label.empty()) cell.label = config.name;
     cells.push_back(std::move(cell));
   }

@@ -139,7 +139,10 @@ std::string embedded_config(const std::string& name);
 struct Cell {
   std::size_t index = 0;
   std::vector<std::pair<std::string, std::string>> params;
-  std::string key;    ///< FNV-1a 64 (hex) of the parameters: stable across runs and shards
+  /// FNV-1a 64 (hex) of the parameters and of cell_inputs(): stable across runs and shards,
+  /// and different as soon as anything the cell's row depends on changes (resume reuses a row
+  /// of cells.csv only under the same key; the cell's images are named by it).
+  std::string key;
   std::string label;  ///< "scene=... camera=..." of the parameters that vary (progress lines)
   const std::string& get(const std::string& axis) const;
   bool has(const std::string& axis) const;
@@ -148,7 +151,16 @@ struct Cell {
 /// Cartesian product of the axes, zipped groups paired element-wise.
 std::vector<Cell> expand(const Config& config);
 
+/// The canonical text of what `cell` reads of the config besides its parameters: its scene's
+/// full definition (built-in name; volume or mesh files by name, size and content hash, not by
+/// folder; every solid's transform and sizes; the mesh policy), grid.padding and, with cameras,
+/// the camera's full definition, the metrics and images settings and the ray-pair models of a
+/// ray-pair cell. Settings that only shape summary.md or the panels are not in it.
+std::string cell_inputs(const Config& config, const Cell& cell);
+
 std::uint64_t fnv1a64(const std::string& text);
+/// FNV-1a 64 of a file's bytes. \throws IoError when it cannot be read.
+std::uint64_t fnv1a64_file(const std::filesystem::path& path);
 std::string hex64(std::uint64_t v);
 
 }  // namespace vox::harness

@@ -28,6 +28,13 @@ std::string display(const Config& cfg, const std::string& axis, const std::strin
   return v;
 }
 
+/// What `vox run` takes to load `cfg` again: its file, or the name of a built-in config (not
+/// the config's `name:`, which need not be either).
+std::string config_argument(const Config& cfg) {
+  if (cfg.source.rfind("builtin:", 0) == 0) return cfg.source.substr(8);
+  return cfg.source;
+}
+
 }  // namespace
 
 std::string summary_md(const Config& cfg, const Table& t) {
@@ -35,7 +42,7 @@ std::string summary_md(const Config& cfg, const Table& t) {
   s << "# " << cfg.name << "\n\n";
   if (!cfg.description.empty()) s << cfg.description << "\n\n";
   s << "Config `" << cfg.source << "` (FNV-1a 64 `" << hex64(fnv1a64(cfg.text)) << "`), "
-    << t.rows.size() << " cells. Regenerate: `vox run " << cfg.name << "`.\n\n";
+    << t.rows.size() << " cells. Regenerate: `vox run " << config_argument(cfg) << "`.\n\n";
   std::vector<std::string> varying, constant;
   for (const auto& a : cfg.axes) (a.values.size() > 1 ? varying : constant).push_back(a.name);
   if (!constant.empty() && !t.rows.empty()) {

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include "build_info.hpp"
 #include "cell.hpp"
@@ -30,6 +32,27 @@ SweepMeta sweep_meta(const Config& cfg, std::size_t cells, Shard shard) {
   return {cfg.name, "experiment", cfg.description, cfg.source, cfg.text, cells, shard};
 }
 
+/// Remove the files of images/ and ray_pairs/ named by a cell key ("<16 hex digits>." or
+/// "<16 hex digits>-") that is not a key of `cells`: what a run with other inputs left (the
+/// key covers the inputs, so a changed cell writes its files under a new name).
+void remove_orphans(const fs::path& out, const std::vector<Cell>& cells) {
+  std::set<std::string> keys;
+  for (const auto& c : cells) keys.insert(c.key);
+  for (const char* sub : {"images", "ray_pairs"}) {
+    std::error_code ec;
+    if (!fs::is_directory(out / sub, ec)) continue;
+    std::vector<fs::path> doomed;
+    for (const auto& e : fs::directory_iterator(out / sub, ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() < 17 || (n[16] != '.' && n[16] != '-') ||
+          n.find_first_not_of("0123456789abcdef") < 16)
+        continue;
+      if (!keys.count(n.substr(0, 16))) doomed.push_back(e.path());
+    }
+    for (const auto& p : doomed) fs::remove(p, ec);
+  }
+}
+
 }  // namespace
 
 // --- run ------------------------------------------------------------------------------------
@@ -47,8 +70,12 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
   rep.cells = mine.size();
   fs::create_directories(opt.out);
   const std::vector<std::string> header = header_of(cfg);
+  if (const std::size_t n = remove_stale_temporaries(opt.out))
+    rep.notes.push_back("removed " + std::to_string(n) + " temporary file" + (n > 1 ? "s" : "") +
+                        " of an interrupted run from " + opt.out.string());
 
-  // Resume: rows already in cells.csv, by cell key.
+  // Resume: rows already in cells.csv, by cell key (which covers everything a row depends on:
+  // config.hpp, Cell::key).
   std::map<std::string, std::vector<std::string>> done;
   const fs::path csv = opt.out / "cells.csv";
   const bool same = same_build(read_meta(opt.out));
@@ -64,8 +91,6 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
       rep.notes.push_back(csv.string() + " has other columns: recomputing every cell");
     }
   }
-  write_meta(opt.out, sweep_meta(cfg, all.size(), shard));
-
   Table table;
   table.header = header;
   std::map<std::size_t, std::vector<std::string>> rows;  // by cell index
@@ -80,8 +105,14 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
     for (const auto& [i, r] : rows) table.rows.push_back(r);
     write_file_atomic(csv, to_csv(table));
   };
+  // cells.csv holds only reusable rows before meta.json names this build: a run killed in
+  // between cannot leave rows of another build under this build's stamp.
   flush();
+  write_meta(opt.out, sweep_meta(cfg, all.size(), shard));
 
+  // SIGINT / SIGTERM (install_interrupt_cleanup) end the run after the current cell: every
+  // finished cell is in cells.csv (and no image is half-written).
+  std::optional<DeferInterrupts> defer(std::in_place);
   Progress progress(mine.size(), opt.progress);
   std::unique_ptr<SceneState> st;
   const CellContext ctx{cfg, header, opt.out};
@@ -109,10 +140,19 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
     }
     ++rep.computed;
     flush();
+    if (interrupt_requested()) {
+      progress.done();
+      finish_interrupt();  // ends the program (status 128 + signal)
+    }
   }
+  defer.reset();
+  finish_interrupt();  // a signal during the last cell
   progress.cell(mine.size(), "done", rep.computed, work.seconds());
   progress.done();
-  if (!shard.sharded()) finish_report(cfg, table, opt.out, opt.plots, rep.notes);
+  if (!shard.sharded()) {
+    remove_orphans(opt.out, all);
+    finish_report(cfg, table, opt.out, opt.plots, rep.notes);
+  }
   rep.seconds = total.seconds();
   return rep;
 }

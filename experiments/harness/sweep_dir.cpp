@@ -116,6 +116,36 @@ bool same_sweep(const std::optional<MetaRecord>& previous, const SweepMeta& meta
          previous->shard.value_or("") == meta.shard.label();
 }
 
+// --- temporary files ------------------------------------------------------------------------
+
+namespace {
+
+/// `NAME.tmp-XXXXXX` (mkstemp: six characters) or `NAME.tmp.DIGITS`.
+bool is_temporary_name(const std::string& n) {
+  const auto dash = n.rfind(".tmp-");
+  if (dash != std::string::npos && dash > 0 && n.size() == dash + 5 + 6) return true;
+  const auto dot = n.rfind(".tmp.");
+  return dot != std::string::npos && dot > 0 && n.size() > dot + 5 &&
+         n.find_first_not_of("0123456789", dot + 5) == std::string::npos;
+}
+
+}  // namespace
+
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::size_t n = 0;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  std::vector<fs::path> doomed;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it.depth() >= 2) it.disable_recursion_pending();
+    if (it->is_regular_file(ec) && is_temporary_name(it->path().filename().string()))
+      doomed.push_back(it->path());
+  }
+  for (const auto& p : doomed)
+    if (fs::remove(p, ec)) ++n;
+  return n;
+}
+
 // --- merge ----------------------------------------------------------------------------------
 
 MetaRecord check_shards(const std::vector<fs::path>& dirs,

@@ -71,6 +71,11 @@ bool same_build(const std::optional<MetaRecord>& previous);
 /// mean the same items.
 bool same_sweep(const std::optional<MetaRecord>& previous, const SweepMeta& meta);
 
+/// Remove the temporary files an interrupted writer left in `dir` and its subfolders (two
+/// levels): `NAME.tmp-XXXXXX` (vox::AtomicFileWriter after a `kill -9`) and `NAME.tmp.PID`
+/// (write_png). Returns how many. Called before a run resumes in the folder (one run per folder).
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
 /// The checks of a merge: every folder has a meta.json with the config fields (IoError
 /// otherwise), all come from the config of the first (or `expected_hash` when given), no shard
 /// appears twice (InvalidInput). Returns the first folder's record.

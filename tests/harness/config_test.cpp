@@ -61,7 +61,7 @@ TEST(ConfigSchema, WrongTypeGivesKeyAndLine) {
 
 TEST(ConfigSchema, ImpossibleValueGivesKeyAndLine) {
   EXPECT_ERROR(std::string(kBase) + "grid:\n  resolution: 0\n",
-               "t.yaml:3: grid.resolution: ", "must be in 1..4096");
+               "t.yaml:3: grid.resolution: ", "must be in 1..32768");
   EXPECT_ERROR(std::string(kBase) + "grid:\n  resolution: [32, -4]\n",
                "t.yaml:3: grid.resolution[1]: ", "must be in");
   EXPECT_ERROR(std::string(kBase) + "surface: {border: 18}\n",

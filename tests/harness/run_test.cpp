@@ -251,7 +251,7 @@ TEST_F(HarnessRun, BadConfigFailsWithFileLineAndKey) {
       write_config("bad.yaml", "scene: paper:two-spheres\ngrid:\n  resolution: 0\n");
   const Result r = vox("run " + cfg.string() + " --out " + (m_dir / "out").string());
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(cfg.string() + ":3: grid.resolution: must be in 1..4096"), std::string::npos)
+  EXPECT_NE(r.err.find(cfg.string() + ":3: grid.resolution: must be in 1..32768"), std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(m_dir / "out"));
 }
