@@ -504,10 +504,10 @@ Options:
                       skip:K
   rays="26"           Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (26,
                       then 6 where 26 is blocked) | mixed-6s
-  normals="auto"      Normal estimator: true | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss]
-                      | pca[:r=R] | cd | auto (true when the scene has its meshes or
-                      primitives, else tw:r=2, as configs); or an N x 3 array of normals
-                      aligned with scene.points
+  normals="auto"      Normal estimator: auto (true when the scene has its meshes or
+                      primitives, else tw:r=2, as configs) | true | true:phong (mesh vertex
+                      normals interpolated) | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] |
+                      pca[:r=R] | cd; or an N x 3 array of normals aligned with scene.points
   threads=0           Worker threads (0: all cores))";
 
 const char* kReferenceDoc = R"(
@@ -999,8 +999,9 @@ fraction, detail, examples, histogram}]}]}.
       R"(Normals of scene.points: N x 3 float64 (the PLY's nx ny nz, written there as float).
 
   spec="auto"         Normal estimator: auto (true when the scene has its meshes or primitives,
-                      else tw:r=2) | true | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] |
-                      pca[:r=R] | cd (true needs source geometry)
+                      else tw:r=2) | true | true:phong (mesh vertex normals interpolated) | zh |
+                      tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | pca[:r=R] | cd (true and
+                      true:phong need source geometry)
   return_fallbacks=False  Also return the number of points whose estimator sum was zero)");
 
   m.def(

@@ -39,3 +39,25 @@ def test_witnesses_recheck():
     text = run_example("witness_recheck.py")
     lines = [l for l in text.splitlines() if "->" in l]
     assert lines and all(l.endswith("re-checked") for l in lines)
+
+
+def test_quickstart_notebook_runs_headless(tmp_path):
+    """The notebook form of the quick start, executed by Debian's jupyter-nbconvert (skipped
+    when it or the IPython kernel is not installed: it is not one of the driver's packages)."""
+    import shutil
+    nbconvert = shutil.which("jupyter-nbconvert")
+    if not nbconvert:
+        pytest.skip("jupyter-nbconvert not installed (Debian jupyter-nbconvert, python3-ipykernel)")
+    pytest.importorskip("ipykernel")
+    nb = tmp_path / "quickstart.ipynb"
+    shutil.copy(EXAMPLES / "quickstart.ipynb", nb)  # the executed copy goes to tmp_path
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}  # the inline backend
+    env["VOX_SHARED_MESHES"] = str(SHARED_MESHES)
+    r = subprocess.run([nbconvert, "--to", "notebook", "--execute", "--output", "executed.ipynb",
+                        str(nb)], env=env, cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    import json
+    cells = json.loads((tmp_path / "executed.ipynb").read_text())["cells"]
+    outputs = [o for c in cells if c["cell_type"] == "code" for o in c.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    assert sum("image/png" in o.get("data", {}) for o in outputs) == 2  # the figures, inline

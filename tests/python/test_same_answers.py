@@ -16,6 +16,7 @@ SCENES = {
     "two-spheres": (["paper:two-spheres", "--res", "40"], dict(res=40)),
     "two-cuboids": (["paper:two-cuboids", "--res", "30"], dict(res=30)),
     "icosphere": ([MESHES / "icosphere_s3.off", "--res", "32"], dict(res=32)),
+    "ellipsoid": ([MESHES / "ellipsoid.ply", "--res", "28"], dict(res=28)),
     "box26-dense": ([MESHES / "box_rotated.off", "--res", "24", "--border", "26", "--storage", "dense"],
                     dict(res=24, border=26, storage="dense")),
 }
@@ -106,17 +107,18 @@ def test_mesh_arrays_same_as_mesh_file(tmp_path):
     assert_points_equal(mod, ply, exact=False)
 
 
-NORMALS = ["auto", "true", "zh", "tw", "tw:r=3,win=ball,w=gauss", "tw:r=1,w=inv", "tw:w=hat",
+NORMALS = ["auto", "true", "true:phong", "zh", "tw", "tw:r=3,win=ball,w=gauss", "tw:r=1,w=inv", "tw:w=hat",
            "pca", "pca:r=3", "cd", "cd:r=3"]
 
 
+@pytest.mark.parametrize("scene", ["two-cuboids", "icosphere"])
 @pytest.mark.parametrize("spec", NORMALS)
-def test_normals_same_as_cli(spec, scenes, tmp_path):
-    cli_scene, _ = SCENES["two-cuboids"]
+def test_normals_same_as_cli(spec, scene, scenes, tmp_path):
+    cli_scene, _ = SCENES[scene]
     out = tmp_path / "v.ply"
     run_cli("visible", *cli_scene, "--ortho", "0,0,-1", "--normals", spec, "--ascii", "-q", "-o", out)
     ply = read_ply_ascii(out)
-    n = libvox.normals(scenes("two-cuboids"), spec)
+    n = libvox.normals(scenes(scene), spec)
     assert n.shape == (len(ply["points"]), 3) and n.dtype == np.float64
     np.testing.assert_array_equal(n.astype(np.float32), ply["normals"])
     np.testing.assert_allclose(np.linalg.norm(n, axis=1), 1.0, atol=1e-12)
