@@ -159,3 +159,25 @@ def test_help_reads_like_the_cli():
         assert f.__doc__ and len(f.__doc__) > 80, f
     assert "paper:two-spheres" in libvox.voxelize.__doc__
     assert libvox.__version__
+
+
+def test_threads_give_the_same_answers(spheres):
+    """threads= and calls from several Python threads at once (the GIL is released, each
+    scene's calls are serialized by its lock) give the sequential answers."""
+    import threading
+    one = libvox.visible(spheres, ortho=(0.3, 0.2, -1), threads=1)
+    other = libvox.voxelize("paper:two-cuboids", res=24)
+    want = [libvox.visible(s, ortho=(0.3, 0.2, -1))["state"] for s in (spheres, other)] * 3
+    got = [None] * len(want)
+
+    def work(n):
+        got[n] = libvox.visible((spheres, other)[n % 2], ortho=(0.3, 0.2, -1))["state"]
+
+    threads = [threading.Thread(target=work, args=(n,)) for n in range(len(want))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    np.testing.assert_array_equal(one["state"], want[0])
+    for w, g in zip(want, got):
+        np.testing.assert_array_equal(w, g)
