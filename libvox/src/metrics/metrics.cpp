@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vox/core/error.hpp"
+#include "vox/core/progress.hpp"
 
 namespace vox {
 
@@ -422,6 +423,8 @@ Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
   check_image(image, "depth image");
   const DepthImage& cover = coverage_image ? *coverage_image : image;
   check_image(cover, "coverage image");
+  // Phases: projections and gaps, intrusions (one exact ray per visible point), the rest.
+  ProgressScope progress("metrics", 3);
 
   Metrics m;
   m.options = options;
@@ -495,6 +498,7 @@ Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
   std::map<ObjectId, Buckets> by;
   for (auto& [id, pts] : vis_px_by) by.emplace(id, Buckets(std::move(pts)));
 
+  progress.advance();
   // Intrusions: one exact ray per visible point.
   for (const IntrusionKind k : classify_intrusions(spec, points, discrete, solids, camera, options))
     switch (k) {
@@ -511,6 +515,7 @@ Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
         break;
     }
   m.intrusions = m.intrusions_cross_object + m.intrusions_hidden_sheet;
+  progress.advance();
 
   // uncovered_fn
   for (std::size_t i = 0; i < n; ++i)
@@ -538,6 +543,7 @@ Metrics compute_metrics(const GridSpec& spec, const SurfacePoints& points,
                     });
   m.coverage = stats(std::move(d_any));
   m.coverage_same_object = stats(std::move(d_obj));
+  progress.advance();
   return m;
 }
 
