@@ -1,10 +1,15 @@
-# Accuracy of the normal estimators (angular error against `true`: the analytic gradient of
-# primitives, the closest-point pseudo-normal of meshes) on balls, an ellipsoid, tori, a box
-# and closed meshes of ../shared/meshes (skipped with a note when absent).
+# Accuracy of the normal estimators on balls, an ellipsoid, tori, a box and closed meshes of
+# ../shared/meshes (skipped with a note when absent), against two truths: `true` (the analytic
+# gradient of primitives, the closest-point pseudo-normal of meshes: normal_err_*) and
+# `true:phong` (the smooth surface a mesh stands for: corner normals interpolated over the
+# closest face; on primitives the same as `true`: normal_err_phong_*). The sphere mesh also
+# comes as a family (quadric decimation, Loop subdivision) to show how the tessellation moves
+# the two truths apart.
 name: normals
 description: >-
-  Normal accuracy: true / zh / tw (r = 1..3, cube and ball windows) / pca against the true
-  normals, on primitives and closed meshes, at 32^3, 64^3 and 96^3.
+  Normal accuracy: true / true:phong / zh / tw (r = 1..3, cube and ball windows) / pca against
+  the true normals and the Phong-interpolated true normals, on primitives, closed meshes and a
+  family of tessellations of the sphere mesh, at 32^3, 64^3 and 96^3.
 scene:
   - {name: ball, solids: [{ball: {radius: 1}}]}
   - name: ellipsoid
@@ -20,10 +25,18 @@ scene:
   - name: cube-mesh
     solids: [{mesh: "repo:../shared/meshes/cube.obj", optional: true,
               rotate: {axis: [1, 2, 3], angle: 25}}]
+  - name: sphere-mesh
+    solids: [{mesh: "repo:../shared/meshes/sphere.obj", optional: true}]
+  - name: sphere-mesh-d320
+    solids: [{mesh: "repo:../shared/meshes/sphere.obj", optional: true, decimate: 320}]
+  - name: sphere-mesh-d320-s2
+    solids: [{mesh: "repo:../shared/meshes/sphere.obj", optional: true, decimate: 320,
+              subdivide: 2}]
 grid:
   resolution: [32, 64, 96]
 normals:
   - true
+  - "true:phong"
   - zh
   - "tw:r=1,win=ball"
   - "tw:r=2"

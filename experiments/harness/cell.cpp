@@ -47,6 +47,19 @@ std::vector<std::string> run_cell(const CellContext& ctx, SceneState& st, const 
       row.set("normal_err_rms", num(err->rms));
       row.set("normal_err_p95", num(err->p95));
       row.set("normal_err_max", num(err->max));
+      // Against the smooth surface the meshes stand for (on primitives the same truth); empty
+      // when true:phong refuses a mesh (non-manifold, allowed by allow_open).
+      std::optional<AngularError> phong;
+      try {
+        phong = angular_error(ne.normals, normals_of(st, "true:phong").normals);
+      } catch (const InvalidInput&) {
+      }
+      if (phong) {
+        row.set("normal_err_phong_mean", num(phong->mean));
+        row.set("normal_err_phong_rms", num(phong->rms));
+        row.set("normal_err_phong_p95", num(phong->p95));
+        row.set("normal_err_phong_max", num(phong->max));
+      }
     }
     row.set("time_cell", secs(total.seconds()));
     return row.take();

@@ -192,7 +192,7 @@ bool parse_solid(const Ctx& c, const YAML::Node& n, const std::string& key, Soli
       {"torus", SolidSpec::Kind::Torus}, {"cylinder", SolidSpec::Kind::Cylinder}};
   c.keys(n, key,
          {"mesh", "ball", "box", "ellipsoid", "torus", "cylinder", "name", "scale", "rotate",
-          "translate", "optional"});
+          "translate", "optional", "subdivide", "decimate"});
   std::string kind_key;
   for (const auto& [k, kind] : kinds)
     if (n[k]) {
@@ -218,6 +218,9 @@ bool parse_solid(const Ctx& c, const YAML::Node& n, const std::string& key, Soli
         s.scale = Vec3::Constant(c.number(sc, key + ".scale"));
       if ((s.scale.array() == 0).any()) c.fail(sc, key + ".scale", "must be non-zero");
     }
+    // A member of the mesh's family (vox/mesh/remesh.hpp): decimated, then Loop-subdivided.
+    if (n["decimate"]) s.decimate = c.integer(n["decimate"], key + ".decimate", 4, 1 << 25);
+    if (n["subdivide"]) s.subdivide = c.integer(n["subdivide"], key + ".subdivide", 0, 8);
     if (c.check_files && !fs::is_regular_file(s.path)) {
       if (!optional) c.fail(body, bk, "file not found: " + s.path.string());
       if (c.notes) c.notes->push_back("skipped missing optional mesh " + s.path.string());
@@ -226,6 +229,8 @@ bool parse_solid(const Ctx& c, const YAML::Node& n, const std::string& key, Soli
   } else {
     if (n["scale"]) c.fail(n["scale"], key + ".scale", "only meshes take scale (give sizes)");
     if (n["optional"]) c.fail(n["optional"], key + ".optional", "only meshes can be optional");
+    for (const char* k : {"subdivide", "decimate"})
+      if (n[k]) c.fail(n[k], key + "." + k, "only meshes are subdivided or decimated");
     std::vector<std::string> need;
     switch (s.kind) {
       case SolidSpec::Kind::Ball:
@@ -644,7 +649,7 @@ Config parse_config(const std::string& text, const std::string& filename, const 
     add_default_axis("normals", {all_geometry ? "true" : "tw:r=2,win=cube,w=one"});
   if (!all_geometry)
     for (const auto& v : cfg.axis("normals")->values)
-      if (v == "true")
+      if (v == "true" || v == "true:phong")
         c.fail(root["normals"], "normals",
                "'true' needs meshes or primitives; a scene is a volume file");
 
@@ -813,6 +818,8 @@ std::string cell_inputs(const Config& cfg, const Cell& cell,
     std::string l = std::string("scene.solid=") + solid_kind(so.kind) + " name=" + so.name;
     if (so.kind == SolidSpec::Kind::Mesh)
       l += " " + file_identity(so.path, files) + " scale=" + exact_vec(so.scale);
+    if (so.decimate) l.append(" decimate=").append(std::to_string(so.decimate));
+    if (so.subdivide) l.append(" subdivide=").append(std::to_string(so.subdivide));
     l += " rotation=";
     for (int i = 0; i < 9; ++i) l += (i ? "," : "") + exact_num(so.rotation(i / 3, i % 3));
     l += " translate=" + exact_vec(so.translate);

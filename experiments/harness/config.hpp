@@ -24,6 +24,8 @@ struct SolidSpec {
   std::string name;
   std::filesystem::path path;  ///< Mesh: resolved file
   Vec3 scale = Vec3::Ones();   ///< Mesh only
+  int decimate = 0;   ///< Mesh only: quadric decimation to this many faces first (0: none)
+  int subdivide = 0;  ///< Mesh only: Loop subdivision steps after decimation (0: none)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Vec3 translate = Vec3::Zero();
   Vec3 centre = Vec3::Zero();  ///< primitives

@@ -85,9 +85,12 @@ std::string summary_md(const Config& cfg, const Table& t) {
     std::vector<std::string> others;
     for (const auto& a : varying)
       if (a != "normals") others.push_back(a);
-    for (const char* metric : {"normal_err_mean", "normal_err_p95"}) {
-      s << "## " << (std::string(metric) == "normal_err_mean" ? "Mean" : "95th percentile")
-        << " angular error against `true` (degrees)\n\n|";
+    for (const std::string metric :
+         {"normal_err_mean", "normal_err_p95", "normal_err_phong_mean", "normal_err_phong_p95"}) {
+      if (t.column(metric) < 0) continue;  // a table written before the phong columns
+      const bool phong = metric.find("phong") != std::string::npos;
+      s << "## " << (metric.find("mean") != std::string::npos ? "Mean" : "95th percentile")
+        << " angular error against `" << (phong ? "true:phong" : "true") << "` (degrees)\n\n|";
       for (const auto& o : others) s << " " << o << " |";
       for (const auto& e : estimators) s << " " << e << " |";
       s << "\n|";

@@ -4,6 +4,7 @@
 #include "text_util.hpp"
 #include "vox/mesh/mesh.hpp"
 #include "vox/mesh/primitive.hpp"
+#include "vox/mesh/remesh.hpp"
 
 namespace vox::harness {
 
@@ -16,7 +17,10 @@ std::vector<SceneInput> scene_inputs(const SceneSpec& s) {
   if (!s.builtin.empty()) return builtin_scene(s.builtin);
   for (const auto& sol : s.solids) {
     if (sol.kind == SolidSpec::Kind::Mesh) {
-      const TriangleMesh mesh = read_mesh(sol.path);  // validated by load_scene
+      TriangleMesh mesh = read_mesh(sol.path);  // validated by load_scene
+      // Mesh families (vox/mesh/remesh.hpp): each step validates its input and result.
+      if (sol.decimate) mesh = decimate_quadric(mesh, sol.decimate, sol.path.string());
+      if (sol.subdivide) mesh = subdivide_loop(mesh, sol.subdivide, sol.path.string());
       Eigen::Affine3d A = Eigen::Affine3d::Identity();
       A.translate(sol.translate);
       A.rotate(sol.rotation);

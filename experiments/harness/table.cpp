@@ -117,9 +117,11 @@ const std::vector<std::string> kVisibilityColumns = {
 /// After the metric columns (metric_columns) of a cell with a camera.
 const std::vector<std::string> kCellNormalColumns = {"normal_err_mean", "normal_err_p95",
                                                      "normal_fallbacks"};
-const std::vector<std::string> kNormalColumns = {"normal_points",  "normal_err_mean",
-                                                 "normal_err_rms", "normal_err_p95",
-                                                 "normal_err_max", "normal_fallbacks"};
+/// normal_err_*: against `true`; normal_err_phong_*: against `true:phong` (cell.cpp).
+const std::vector<std::string> kNormalColumns = {
+    "normal_points",        "normal_err_mean",       "normal_err_rms",       "normal_err_p95",
+    "normal_err_max",       "normal_err_phong_mean", "normal_err_phong_rms", "normal_err_phong_p95",
+    "normal_err_phong_max", "normal_fallbacks"};
 const std::vector<std::string> kVisibilityTimes = {
     "time_voxelize",  "time_classify", "time_normals", "time_visibility",
     "time_reference", "time_metrics",  "time_render",  "time_cell"};
