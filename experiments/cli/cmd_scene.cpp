@@ -246,11 +246,14 @@ Runner add_check(CLI::App& app) {
   sub->add_option("--examples", *examples, "Failing voxels listed per check")
       ->check(CLI::Range(0, 1000));
   sub->add_flag("--strict", *strict,
-                "Exit 1 when a check fails (no scene passes every check: the (26,6) and (6,26) "
-                "checks exclude each other; choose them with --require)");
+                "Exit 1 when the surface is in none of the classes paper, dt(26,6), dt(6,26) "
+                "(every object must meet one class's checks; no scene passes all 17 checks: "
+                "the (26,6) and (6,26) ones exclude each other), or, with --require, when one "
+                "of the required checks fails");
   sub->add_option("--require", *require_text,
-                  "With --strict (implied): only these checks must pass (names as printed, "
-                  "separated by commas outside parentheses, e.g. o6_connected,mr(6,26))")
+                  "Exit 1 when one of these checks fails in some object (implies --strict; "
+                  "names as printed, separated by commas outside parentheses, e.g. "
+                  "o6_connected,mr(6,26))")
       ->type_name("CHECK,...");
   return [=]() {
     check_json_output("--json", *json);
@@ -284,7 +287,12 @@ Runner add_check(CLI::App& app) {
       if (!json->empty()) std::printf("wrote %s\n", json->c_str());
     }
     if (text) print_stats(*args, ls);
-    if ((*strict || !require->empty()) && !t.failed_required.empty()) {
+    if (*strict && require->empty() && t.have_class && t.objects > 0 && t.classes.empty())
+      throw InvalidInput(ls.description() + ": " + std::to_string(t.checks - t.passed) + " of " +
+                         std::to_string(t.checks) +
+                         " checks failed and the surface is in none of the classes paper, "
+                         "dt(26,6), dt(6,26) (--strict; --require names checks instead)");
+    if (!require->empty() && !t.failed_required.empty()) {
       std::string which;
       for (const auto& f : t.failed_required) add_word(which, f, ", ");
       throw InvalidInput(ls.description() + ": " + std::to_string(t.failed_required.size()) +

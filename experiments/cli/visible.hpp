@@ -39,7 +39,6 @@ struct ViewResult {
 ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v);
 void print_view_summary(const ViewResult& r);
 PointsPly to_ply(const LoadedScene& ls, const ViewResult& r);
-int print_topology(const LoadedScene& ls, bool json, int examples);
 
 Runner add_compare(CLI::App& app);
 Runner add_render(CLI::App& app);

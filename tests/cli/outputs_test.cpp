@@ -223,13 +223,24 @@ TEST(CliCheck, SummaryLineCountsTheChecksOfTheReport) {
 
 TEST(CliCheck, StrictExitsOneWhenARequiredCheckFails) {
   const std::string cube = "check " + q(inputs().cube);
-  // Every check: the (26,6) checks fail on a (6,26)-surface (no scene passes both families).
+  // --strict alone: the surface must be in one of the claimed classes. The thick cube is a
+  // (6,26)-surface (5 of its 17 checks fail: the (26,6) family), so it passes ...
   RunResult r = vox(cube + " --strict");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // ... and the sheet (no inside point, not separating) is in none: exit 1.
+  r = vox("check " + q(inputs().flat) + " --strict");
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("vox: error: ", 0), 0u) << r.err;
-  EXPECT_NE(r.err.find("5 of 17 checks failed"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("mr(26,6) (object 1)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the surface is in none of the classes paper, dt(26,6), dt(6,26)"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.out.find("summary: "), std::string::npos) << "the report is still printed";
+  // --require names the checks: a (26,6) check fails on the cube.
+  r = vox(cube + " --require 'o6_connected,mr(26,6)'");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("1 of 2 checks failed (--strict): mr(26,6) (object 1)"), std::string::npos)
+      << r.err;
   // The checks of its class pass: exit 0.
   r = vox(cube + " --strict --require 'o6_connected,separating(26),mr(6,26),mba_class(6,26)'");
   EXPECT_EQ(r.status, 0) << r.err;
