@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common.hpp"
 #include "vox/mesh/mesh.hpp"
@@ -38,7 +39,9 @@ Runner add_mesh(CLI::App& app) {
     if (!mesh_format_from_extension(*in))
       throw UsageError("IN " + *in + ": not a mesh file (accepted: .off .obj .ply .stl)");
     check_output_path("--output", *out, {".off", ".obj", ".ply"});
-    TriangleMesh m = load_mesh(*in, MeshPolicy{});
+    std::vector<std::string> notes;
+    TriangleMesh m = load_mesh(*in, MeshPolicy{}, &notes);
+    for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
     std::printf("%s: %zu vertices, %zu faces\n", in->c_str(), m.num_vertices(), m.num_faces());
     if (*decimate > 0) {
       m = decimate_quadric(m, *decimate, *in);
