@@ -502,8 +502,9 @@ Camera (one of):
 Options:
   criterion="halfspace"  Grazing-hit criterion: strict | tangent | halfspace (the paper's) |
                       skip:K
-  rays="26"           Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (26,
-                      then 6 where 26 is blocked) | mixed-6s
+  rays="26"           Discrete rays: 6 | 6s (6-connected, supercover ties) | 26 | mixed (the
+                      6-ray with 26-steps where the 3x3x3 block is empty: the same hits, fewer
+                      steps) | mixed-6s (mixed, supercover ties)
   normals="auto"      Normal estimator: auto (true when the scene has its meshes or
                       primitives, else tw:r=2, as configs) | true | true:phong (mesh vertex
                       normals interpolated) | zh | tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] |
