@@ -646,7 +646,7 @@ Config parse_config(const std::string& text, const std::string& filename, const 
   if (root["normals"])
     add_axis("normals", root["normals"], "normals");
   else
-    add_default_axis("normals", {all_geometry ? "true" : "tw:r=2,win=cube,w=one"});
+    add_default_axis("normals", {default_normals(all_geometry)});  // as `vox --normals auto`
   if (!all_geometry)
     for (const auto& v : cfg.axis("normals")->values)
       if (v == "true" || v == "true:phong")
@@ -821,7 +821,7 @@ std::string cell_inputs(const Config& cfg, const Cell& cell,
     if (so.decimate) l.append(" decimate=").append(std::to_string(so.decimate));
     if (so.subdivide) l.append(" subdivide=").append(std::to_string(so.subdivide));
     l += " rotation=";
-    for (int i = 0; i < 9; ++i) l += (i ? "," : "") + exact_num(so.rotation(i / 3, i % 3));
+    for (int i = 0; i < 9; ++i) l.append(i ? "," : "").append(exact_num(so.rotation(i / 3, i % 3)));
     l += " translate=" + exact_vec(so.translate);
     if (so.kind != SolidSpec::Kind::Mesh)
       l += " centre=" + exact_vec(so.centre) + " size=" + exact_vec(so.size);
