@@ -4,7 +4,21 @@
 # Library versions known at configure time, recorded in every meta.json (sweep_dir.cpp writes
 # them with nlohmann::json): {"name", "version"} pairs as a C++ initializer list.
 set(VOX_VERSIONS "")
-foreach(pkg libvox CGAL Eigen3 TBB yaml-cpp CLI11 nlohmann_json PNG ZLIB)
+# OpenMesh's CMake config sets no version variable: read OM_VERSION (0xMMmmpp) from its header.
+if(NOT DEFINED OpenMesh_VERSION)
+  find_file(VOX_OM_CONFIG_H OpenMesh/Core/System/config.h)
+  if(VOX_OM_CONFIG_H)
+    file(STRINGS ${VOX_OM_CONFIG_H} om_line REGEX "^#define OM_VERSION 0x[0-9a-fA-F]+")
+    if(om_line MATCHES "0x([0-9a-fA-F]+)")
+      math(EXPR om_num "0x${CMAKE_MATCH_1}")
+      math(EXPR om_major "(${om_num} >> 16) & 0xff")
+      math(EXPR om_minor "(${om_num} >> 8) & 0xff")
+      math(EXPR om_patch "${om_num} & 0xff")
+      set(OpenMesh_VERSION "${om_major}.${om_minor}.${om_patch}")
+    endif()
+  endif()
+endif()
+foreach(pkg libvox CGAL Eigen3 TBB OpenMesh yaml-cpp CLI11 nlohmann_json PNG ZLIB)
   if(pkg STREQUAL "libvox")
     set(ver "${PROJECT_VERSION}")
   elseif(DEFINED ${pkg}_VERSION)
