@@ -33,28 +33,28 @@ struct ReferenceArgs {
                    "files)")
         ->check(CLI::IsMember({"mesh", "cubes"}));
     pixels_option = app.add_option("--pixels-per-voxel", pixels_per_voxel, pixels_help)
-                        ->check(CLI::Range(0.05, 16.0))
+                        ->check(number_range(0.05, 16.0))
                         ->capture_default_str();
     app.add_option("--tau-image", metrics.tau_image_px, "τ for uncovered_fn, in pixels")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonnegative_number())
         ->capture_default_str();
     app.add_option("--tau-depth", metrics.tau_depth_voxels,
                    "τ_depth for gaps and depth_band_exceedances, in voxels")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonnegative_number())
         ->capture_default_str();
     app.add_option("--tau-cross", metrics.tau_cross_voxels,
                    "τ_x: a cross-object intrusion's first exact hit is nearer than p by more, "
                    "in voxels")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonnegative_number())
         ->capture_default_str();
     app.add_option("--min-inside", metrics.min_inside_voxels,
                    "Least length of a cross-object intrusion's ray inside the other solid, in "
                    "voxels")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonnegative_number())
         ->capture_default_str();
     app.add_option("--sheet-band", metrics.sheet_band_voxels,
                    "Dilation radius of the own solid a hidden-sheet intrusion leaves, in voxels")
-        ->check(CLI::NonNegativeNumber)
+        ->check(nonnegative_number())
         ->capture_default_str();
   }
 };
@@ -159,7 +159,7 @@ Runner add_render(CLI::App& app) {
       sub->add_option("--size", *size,
                       "Pixels on the long side of each image (the grid's projection; default "
                       "512)")
-          ->check(CLI::Range(16, 8192))
+          ->check(int_range(16, 8192))
           ->capture_default_str();
   size_opt->excludes(ref->pixels_option);
   sub->add_option("-o,--output", *out, "Output image (.png)")->required();
@@ -172,7 +172,7 @@ Runner add_render(CLI::App& app) {
   sub->add_option("--splat", *splat,
                   "Splat (and overlay mark) size in pixels (default: one voxel, the pixels per "
                   "voxel, at least 1)")
-      ->check(CLI::Range(0.1, 64.0));
+      ->check(number_range(0.1, 64.0));
   sub->add_option("--crop", *crop,
                   "Also show a magnified crop X,Y,W,H,FACTOR (pixels of the image, which must "
                   "hold the rectangle)")

@@ -76,7 +76,7 @@ Runner add_export(CLI::App& app) {
                   "surface point owning the face; needs --ortho or --persp)")
       ->check(CLI::IsMember({"none", "object", "state"}))
       ->capture_default_str();
-  sub->add_option("--object", *object, "Only this object id (0: all)")->check(CLI::Range(0, 65535));
+  sub->add_option("--object", *object, "Only this object id (0: all)")->check(int_range(0, 65535));
   sub->add_flag("--ascii", *ascii, "ASCII PLY (default: binary little-endian)");
   return [=]() {
     check_output_path("-o", *out, {".off", ".obj", ".ply"});

@@ -244,7 +244,7 @@ Runner add_check(CLI::App& app) {
                   "Also write the report as JSON to FILE (.json); '-': the JSON alone on stdout")
       ->type_name("FILE|-");
   sub->add_option("--examples", *examples, "Failing voxels listed per check")
-      ->check(CLI::Range(0, 1000));
+      ->check(int_range(0, 1000));
   sub->add_flag("--strict", *strict,
                 "Exit 1 when the surface is in none of the classes paper, dt(26,6), dt(6,26) "
                 "(every object must meet one class's checks; no scene passes all 17 checks: "

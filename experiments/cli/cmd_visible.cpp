@@ -39,7 +39,7 @@ void ViewArgs::add_to(CLI::App& app) {
          "else tw:r=2, as configs) | true | true:phong (mesh vertex normals interpolated) | zh | "
          "tw[:r=R,win=cube|ball,w=one|inv|hat|gauss] | pca[:r=R] | cd")
       ->capture_default_str();
-  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--threads", threads, "Worker threads (0: all cores)")->check(int_range(0, 1024));
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -23,9 +24,9 @@ void SceneArgs::add_to(CLI::App& app, bool many) {
         ->required()
         ->expected(1);
   app.add_option("--res", resolution, "Voxels along the longest axis (meshes: default 64)")
-      ->check(CLI::Range(1, kMaxResolution));
+      ->check(int_range(1, kMaxResolution));
   app.add_option("--voxel-size", voxel_size, "Voxel size h in world units (overrides --res)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   app.add_option("--components", components,
                  "6-component policy: keep-all (default), keep-largest, fail")
       ->check(CLI::IsMember({"keep-all", "keep-largest", "fail"}));
@@ -42,6 +43,72 @@ void SceneArgs::add_to(CLI::App& app, bool many) {
       ->check(CLI::IsMember({"auto", "dense", "packed"}));
   app.add_flag("--stats", stats, "Print the time and peak memory of every stage");
   app.add_flag("-q,--quiet", quiet, "No progress lines on stderr (shown only on a terminal)");
+}
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// `input` read whole as T (no trailing characters), as CLI11 converts it.
+template <typename T>
+bool read_whole(const std::string& input, T& value) {
+  return CLI::detail::lexical_cast(input, value);
+}
+
+}  // namespace
+
+CLI::Validator int_range(long long lo, long long hi) {
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  CLI::Validator v(
+      [lo, hi, range](std::string& input) -> std::string {
+        long long value = 0;
+        if (!read_whole(input, value)) return input + " is not an integer (" + range + ")";
+        if (value < lo || value > hi) return input + " is not in " + range;
+        return {};
+      },
+      "INT in [" + std::to_string(lo) + " - " + std::to_string(hi) + "]");
+  return v;
+}
+
+CLI::Validator number_range(double lo, double hi) {
+  const std::string range = number_text(lo) + ".." + number_text(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& input) -> std::string {
+        double value = 0;
+        if (!read_whole(input, value) || std::isnan(value))
+          return input + " is not a number (" + range + ")";
+        if (value < lo || value > hi) return input + " is not in " + range;
+        return {};
+      },
+      "FLOAT in [" + number_text(lo) + " - " + number_text(hi) + "]");
+}
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        double value = 0;
+        if (!read_whole(input, value) || !std::isfinite(value))
+          return input + " is not a number (a number > 0)";
+        if (!(value > 0)) return input + " is not > 0";
+        return {};
+      },
+      "POSITIVE");
+}
+
+CLI::Validator nonnegative_number() {
+  return CLI::Validator(
+      [](std::string& input) -> std::string {
+        double value = 0;
+        if (!read_whole(input, value) || !std::isfinite(value))
+          return input + " is not a number (a number >= 0)";
+        if (value < 0) return input + " is not >= 0";
+        return {};
+      },
+      "NONNEGATIVE");
 }
 
 std::string lower_extension(const std::string& path) {

@@ -32,6 +32,15 @@ void check_output_path(const std::string& option, const std::string& path,
 /// The lower-cased extension of `path` with its dot (".vol"; "" when there is none).
 std::string lower_extension(const std::string& path);
 
+/// CLI11 checks with readable messages (CLI11's own print "Value -1 not in range 0.000000 to
+/// 1797...": the largest double in full): an integer in lo..hi ("--res: 0 is not in 1..32768",
+/// "--res: abc is not an integer (1..32768)"), a number in lo..hi, a number > 0, a number >= 0.
+/// The help keeps CLI11's descriptions ("INT in [1 - 32768]", "POSITIVE", "NONNEGATIVE").
+CLI::Validator int_range(long long lo, long long hi);
+CLI::Validator number_range(double lo, double hi);
+CLI::Validator positive_number();
+CLI::Validator nonnegative_number();
+
 /// Options every scene-taking command shares (the scene layer's LoadOptions on the command line).
 struct SceneArgs {
   std::vector<std::string> sources;  ///< mesh files, one volume file, or a built-in scene name

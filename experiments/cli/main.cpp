@@ -74,8 +74,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    // CLI11 would exit with its own codes (105, 106, ...): every usage error exits 2.
-    std::fprintf(stderr, "vox: error: %s\nRun with --help for more information.\n", e.what());
+    // CLI11 would exit with its own codes (105, 106, ...): every usage error exits 2, with one
+    // line (as every other error; CLI11's "Run with --help" hint is left out).
+    std::fprintf(stderr, "vox: error: %s\n", e.what());
     return 2;
   }
   try {

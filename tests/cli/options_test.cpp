@@ -37,7 +37,7 @@ void expect_usage_error(const std::string& args, const std::string& what) {
   EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
   EXPECT_EQ(r.err.rfind("vox: error: ", 0), 0u) << args << ": " << r.err;
   EXPECT_NE(r.err.find(what), std::string::npos) << args << ": '" << what << "' not in " << r.err;
-  EXPECT_LE(line_count(r.err), 2) << r.err;  // the error (+ CLI11's "Run with --help" hint)
+  EXPECT_EQ(line_count(r.err), 1) << r.err;  // one line, CLI11's parse errors too
   EXPECT_EQ(r.out, "") << args;
 }
 
@@ -56,6 +56,32 @@ TEST(CliOptions, UsageErrorsExitTwoNamingTheOption) {
   expect_usage_error("visible " + s + "--threads -1 --ortho 0,0,1", "--threads");
   expect_usage_error("run --shard 3/2", "--shard");
   expect_usage_error("no-such-verb", "");
+}
+
+TEST(CliOptions, NumericRangesAreStatedReadably) {
+  // CLI11's own checks printed "Value -1 not in range 0.000000 to 1797693...": the largest
+  // double written out in full.
+  const std::string s = "paper:two-spheres --res 16 --ortho 0,0,1 ";
+  expect_usage_error("compare " + s + "--tau-image -1", "--tau-image: -1 is not >= 0");
+  expect_usage_error("compare " + s + "--tau-depth x", "--tau-depth: x is not a number");
+  expect_usage_error("visible " + s + "--voxel-size -1", "--voxel-size: -1 is not > 0");
+  expect_usage_error("visible " + s + "--voxel-size 0", "--voxel-size: 0 is not > 0");
+  expect_usage_error("visible " + s + "--res abc", "--res: abc is not an integer (1..32768)");
+  expect_usage_error("visible " + s + "--res 40000", "--res: 40000 is not in 1..32768");
+  expect_usage_error("compare " + s + "--pixels-per-voxel 100", "100 is not in 0.05..16");
+  expect_usage_error("render " + s + "-o r.png --size 10", "--size: 10 is not in 16..8192");
+  expect_usage_error("render " + s + "-o r.png --splat 0", "--splat: 0 is not in 0.1..64");
+  expect_usage_error("check paper:two-spheres --examples -1", "--examples: -1 is not in 0..1000");
+  expect_usage_error("export paper:two-spheres -o x.ply --object 1.5",
+                     "--object: 1.5 is not an integer (0..65535)");
+  for (const std::string& args :
+       {"visible " + s + "--tau-image -1", "compare " + s + "--min-inside -2"}) {
+    const RunResult r = vox(args);
+    EXPECT_EQ(r.err.find("179769"), std::string::npos) << r.err;
+  }
+  const RunResult h = vox("render --help");
+  EXPECT_NE(h.out.find("INT in [16 - 8192]"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("NONNEGATIVE"), std::string::npos);
 }
 
 TEST(CliOptions, OutputPathsCheckedBeforeWork) {
