@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace vox::cli {
@@ -141,6 +142,12 @@ void check_output_path(const std::string& option, const std::string& path,
   if (!fs::exists(dir, ec)) fail("folder " + dir.string() + " does not exist");
   if (!fs::is_directory(dir, ec)) fail(dir.string() + " is not a folder");
   if (::access(dir.c_str(), W_OK) != 0) fail("folder " + dir.string() + " is not writable");
+  // access() says yes to root everywhere (/proc, a read-only mount): create and remove a file.
+  std::string probe = (dir / ".vox-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) fail("folder " + dir.string() + " is not writable");
+  ::close(fd);
+  ::unlink(probe.c_str());
 }
 
 LoadOptions SceneArgs::options() const {

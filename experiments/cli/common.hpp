@@ -24,8 +24,9 @@ class UsageError : public InvalidInput {
 };
 
 /// Check an output path before any work is done: its extension (lower-cased, with the dot) is
-/// one of `extensions` (empty: any), its folder exists, is a folder and is writable, and the
-/// path itself is not a folder. 	hrows UsageError "OPTION PATH: PROBLEM".
+/// one of `extensions` (empty: any), its folder exists, is a folder and is writable (a file can
+/// be created in it: tried, and removed), and the path itself is not a folder.
+/// \throws UsageError "OPTION PATH: PROBLEM".
 void check_output_path(const std::string& option, const std::string& path,
                        const std::vector<std::string>& extensions);
 

@@ -92,6 +92,9 @@ TEST(CliOptions, OutputPathsCheckedBeforeWork) {
                      "does not exist");
   expect_usage_error("visible " + s + "-o '" + (t / "p.xyz").string() + "'", ".xyz");
   expect_usage_error("visible " + s + "-o '" + t.path().string() + "'", "");
+  // /proc takes no new files, even from root (for whom access(W_OK) says yes).
+  expect_usage_error("voxelize " + s.substr(0, s.find("--ortho")) + "-o /proc/x.vol",
+                     "folder /proc is not writable");
   EXPECT_TRUE(fs::is_empty(t.path()));
 }
 
