@@ -24,9 +24,23 @@ Runner add_merge(CLI::App& app) {
   sub->add_option("dirs", *dirs, "Shard folders (each with meta.json and cells.csv)")->required();
   sub->add_flag("--no-plots", *no_plots, "Do not run experiments/plot.py");
   return [=]() {
-    std::vector<std::filesystem::path> d(dirs->begin(), dirs->end());
+    namespace fs = std::filesystem;
+    std::vector<fs::path> d(dirs->begin(), dirs->end());
+    // A refused merge (a missing shard, two configs, a cell twice) leaves no OUT behind: the
+    // folders this call creates are removed again while they are empty.
+    std::vector<fs::path> created;
+    for (fs::path p = fs::absolute(*out).lexically_normal(); !p.empty() && !fs::exists(p);
+         p = p.parent_path())
+      created.push_back(p);
     prepare_out_folder("OUT", *out);
-    harness::merge_shards(*out, d, !*no_plots);
+    try {
+      harness::merge_shards(*out, d, !*no_plots);
+    } catch (...) {
+      std::error_code ec;
+      for (const auto& p : created)
+        if (fs::is_empty(p, ec) && !ec) fs::remove(p, ec);
+      throw;
+    }
     std::printf("merged %zu shard folders -> %s\n", d.size(), out->c_str());
     return 0;
   };

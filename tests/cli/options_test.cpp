@@ -98,6 +98,20 @@ TEST(CliOptions, OutputPathsCheckedBeforeWork) {
   EXPECT_TRUE(fs::is_empty(t.path()));
 }
 
+TEST(CliOptions, ARefusedMergeLeavesNoOutputFolder) {
+  TempDir t;
+  const fs::path out = t / "merged" / "deeper";
+  const RunResult r = vox("merge '" + out.string() + "' '" + (t / "no-shard").string() + "'");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("no-shard/meta.json: not found"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t / "merged"));
+  // A folder that was there before stays.
+  fs::create_directories(t / "kept");
+  EXPECT_EQ(vox("merge '" + (t / "kept").string() + "' '" + (t / "no-shard").string() + "'").status,
+            1);
+  EXPECT_TRUE(fs::is_directory(t / "kept"));
+}
+
 TEST(CliOptions, MeshReferenceOfAVolumeRefusedBeforeWork) {
   TempDir t;
   const fs::path vol = t / "s.vol";
