@@ -110,7 +110,8 @@ Runner add_compare(CLI::App& app) {
     const std::string reference = resolve_reference("--reference", ref->reference, args->sources);
     view->validate();
     const bool text = *json != "-";  // with --json -, stdout holds the JSON alone
-    LoadedScene ls = load_scene(*args, text);
+    if (!text) args->notes = view->notes = stderr;  // and the notes go to stderr
+    LoadedScene ls = load_scene(*args);
     const ViewResult r = compute_view(ls, *view);
     if (text) print_view_summary(r);
     Stopwatch sw;

@@ -259,6 +259,9 @@ Runner add_check(CLI::App& app) {
     check_json_output("--json", *json);
     const auto require =
         std::make_shared<std::vector<std::string>>(split_check_list(*require_text));
+    if (sub->get_option("--require")->count() > 0 && require->empty())
+      throw UsageError("--require '" + *require_text +
+                       "': names no check (names as printed, e.g. o6_connected,mr(6,26))");
     for (const auto& r : *require)
       if (std::find(check_names().begin(), check_names().end(), r) == check_names().end()) {
         std::string all;
@@ -266,7 +269,8 @@ Runner add_check(CLI::App& app) {
         throw UsageError("--require " + r + ": no such check (" + all + ")");
       }
     const bool text = *json != "-";  // with --json -, stdout holds the JSON alone
-    LoadedScene ls = load_scene(*args, text);
+    if (!text) args->notes = stderr;  // and the notes go to stderr
+    LoadedScene ls = load_scene(*args);
     if (text) print_scene_summary(ls);
     const CheckTally t = print_topology(ls, text, *json, *examples, *require);
     if (text) {

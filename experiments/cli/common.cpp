@@ -165,7 +165,7 @@ LoadOptions SceneArgs::options() const {
 LoadedScene load_scene(const SceneArgs& args, bool print_notes) {
   LoadedScene ls = vox::load_scene(args.sources, args.options());
   if (print_notes)
-    for (const auto& n : ls.notes()) std::printf("note: %s\n", n.c_str());
+    for (const auto& n : ls.notes()) std::fprintf(args.notes, "note: %s\n", n.c_str());
   return ls;
 }
 

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -54,13 +55,15 @@ struct SceneArgs {
   std::string storage = "auto";
   bool stats = false;
   bool quiet = false;  ///< --quiet: no progress on stderr
+  std::FILE* notes = stdout;  ///< where load_scene prints the notes (stderr under --json -)
   void add_to(CLI::App& app, bool many);
   LoadOptions options() const;
 };
 
 using vox::LoadedScene;
 
-/// Load and classify through the scene layer, printing its notes ("note: ...").
+/// Load and classify through the scene layer, printing its notes ("note: ...") on
+/// `args.notes` unless `print_notes` is false.
 /// \throws vox::Error with a one-line message naming the file.
 LoadedScene load_scene(const SceneArgs& args, bool print_notes = true);
 

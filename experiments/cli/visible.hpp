@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
+#include <cstdio>
 #include <memory>
 
 #include "camera_option.hpp"
@@ -16,6 +17,7 @@ struct ViewArgs {
   std::string rays = "26";
   std::string normals = "auto";
   int threads = 0;
+  std::FILE* notes = stdout;  ///< where compute_view prints its notes (stderr under --json -)
   void add_to(CLI::App& app);
   /// Parse every option before any work: \throws UsageError naming the option and what it
   /// accepts (a missing camera too, unless `need_camera` is false).

@@ -172,6 +172,32 @@ TEST(CliOptions, PerspectiveEyeInsideTheGridIsNoted) {
   EXPECT_EQ(out.out.find("note: the --persp eye"), std::string::npos) << out.out;
 }
 
+TEST(CliOptions, NotesGoToStderrWhenStdoutHoldsTheJson) {
+  TempDir t;
+  // compare --json -: the eye note used to precede the JSON on stdout (not parseable).
+  const RunResult c =
+      vox("compare paper:two-spheres --res 16 --persp 0.11,0.13,0.07 --json -");
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_EQ(c.out.rfind("{", 0), 0u) << c.out.substr(0, 200);
+  EXPECT_EQ(c.out.find("note:"), std::string::npos);
+  EXPECT_NE(c.err.find("note: the --persp eye"), std::string::npos) << c.err;
+  // check --json -: the scene layer's notes (here a one-voxel wall) on stderr, not dropped.
+  const fs::path plate = t / "plate.off";
+  test::write_bytes(plate, box_off(0.6 / 32));
+  const RunResult k = vox("check '" + plate.string() + "' --res 32 --json -");
+  ASSERT_EQ(k.status, 0) << k.err;
+  EXPECT_EQ(k.out.rfind("{", 0), 0u) << k.out.substr(0, 200);
+  EXPECT_NE(k.err.find("note: 100 % of the surface points lie on walls one voxel thick"),
+            std::string::npos)
+      << k.err;
+}
+
+TEST(CliOptions, AnEmptyRequireListIsAUsageError) {
+  // It used to turn --strict off silently (exit 0 where --strict alone exits 1).
+  expect_usage_error("check paper:two-spheres --res 16 --strict --require ''", "--require ''");
+  expect_usage_error("check paper:two-spheres --res 16 --require ,", "names no check");
+}
+
 TEST(CliOptions, NormalsDefaultIsTheConfigsRule) {
   TempDir t;
   auto ply = [&](const std::string& scene, const std::string& normals, const std::string& name) {
