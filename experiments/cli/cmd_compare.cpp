@@ -109,7 +109,7 @@ Runner add_compare(CLI::App& app) {
     check_json_output("--json", *json);
     const std::string reference = resolve_reference("--reference", ref->reference, args->sources);
     view->validate();
-    const bool text = *json != "-";  // with --json -, stdout holds the JSON alone
+    const bool text = *json != "-";                 // with --json -, stdout holds the JSON alone
     if (!text) args->notes = view->notes = stderr;  // and the notes go to stderr
     LoadedScene ls = load_scene(*args);
     const ViewResult r = compute_view(ls, *view);

@@ -268,7 +268,7 @@ Runner add_check(CLI::App& app) {
         for (const auto& n : check_names()) add_word(all, n, ", ");
         throw UsageError("--require " + r + ": no such check (" + all + ")");
       }
-    const bool text = *json != "-";  // with --json -, stdout holds the JSON alone
+    const bool text = *json != "-";   // with --json -, stdout holds the JSON alone
     if (!text) args->notes = stderr;  // and the notes go to stderr
     LoadedScene ls = load_scene(*args);
     if (text) print_scene_summary(ls);

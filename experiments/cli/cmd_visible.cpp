@@ -99,11 +99,10 @@ ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {
     bool inside = true;
     for (int a = 0; a < 3; ++a) inside = inside && e[a] >= -0.5 && e[a] <= g.dims[a] - 0.5;
     if (inside)
-      std::fprintf(
-          v.notes,
-          "note: the --persp eye (%g, %g, %g) is inside the grid box (world units, as "
-          "the mesh): points behind it are not seen\n",
-          eye.x(), eye.y(), eye.z());
+      std::fprintf(v.notes,
+                   "note: the --persp eye (%g, %g, %g) is inside the grid box (world units, as "
+                   "the mesh): points behind it are not seen\n",
+                   eye.x(), eye.y(), eye.z());
   }
   std::optional<tbb::global_control> limit;
   if (v.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, v.threads);

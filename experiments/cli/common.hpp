@@ -54,7 +54,7 @@ struct SceneArgs {
   int border = 6;
   std::string storage = "auto";
   bool stats = false;
-  bool quiet = false;  ///< --quiet: no progress on stderr
+  bool quiet = false;         ///< --quiet: no progress on stderr
   std::FILE* notes = stdout;  ///< where load_scene prints the notes (stderr under --json -)
   void add_to(CLI::App& app, bool many);
   LoadOptions options() const;

@@ -175,8 +175,7 @@ TEST(CliOptions, PerspectiveEyeInsideTheGridIsNoted) {
 TEST(CliOptions, NotesGoToStderrWhenStdoutHoldsTheJson) {
   TempDir t;
   // compare --json -: the eye note used to precede the JSON on stdout (not parseable).
-  const RunResult c =
-      vox("compare paper:two-spheres --res 16 --persp 0.11,0.13,0.07 --json -");
+  const RunResult c = vox("compare paper:two-spheres --res 16 --persp 0.11,0.13,0.07 --json -");
   ASSERT_EQ(c.status, 0) << c.err;
   EXPECT_EQ(c.out.rfind("{", 0), 0u) << c.out.substr(0, 200);
   EXPECT_EQ(c.out.find("note:"), std::string::npos);
