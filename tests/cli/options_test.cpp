@@ -119,6 +119,12 @@ TEST(CliOptions, MeshReferenceOfAVolumeRefusedBeforeWork) {
   expect_usage_error("visible '" + vol.string() + "' --ortho 0,0,1 --reference mesh",
                      "--reference mesh");
   EXPECT_EQ(vox("visible '" + vol.string() + "' --ortho 0,0,1 --reference cubes").status, 0);
+  // --normals true / true:phong of a volume: exit 2 naming the option (was exit 1, "normals
+  // 'true' need the source mesh").
+  for (const std::string n : {"true", "true:phong"})
+    expect_usage_error("compare '" + vol.string() + "' --ortho 0,0,1 --normals " + n,
+                       "--normals " + n + ": ");
+  EXPECT_EQ(vox("compare '" + vol.string() + "' --ortho 0,0,1 --normals tw").status, 0);
 }
 
 TEST(CliOptions, VersionAndHelpExitZero) {
