@@ -9,10 +9,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -135,7 +140,11 @@ std::string numbers_text(const py::object& o) {
   std::string text;
   for (auto item : o) {
     if (!text.empty()) text += ",";
-    text += py::repr(py::float_(py::reinterpret_borrow<py::object>(item))).cast<std::string>();
+    // shortest round trip, "-1" for -1.0 (the CLI's message shows what was typed)
+    std::string num =
+        py::repr(py::float_(py::reinterpret_borrow<py::object>(item))).cast<std::string>();
+    if (num.size() > 2 && num.compare(num.size() - 2, 2, ".0") == 0) num.resize(num.size() - 2);
+    text += num;
   }
   return text;
 }
@@ -148,6 +157,118 @@ decltype(auto) option_value(const std::string& option, const std::string& value,
   } catch (const InvalidInput& e) {
     throw InvalidInput(option + " " + value + ": " + e.what());
   }
+}
+
+// The CLI's option checks (experiments/cli/common.cpp: int_range, number_range,
+// positive_number, nonnegative_number, CLI::IsMember; check_output_path), with its messages.
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// "--res: 0 is not in 1..32768".
+void int_range(const char* option, long long value, long long lo, long long hi) {
+  if (value < lo || value > hi)
+    throw InvalidInput(std::string(option) + ": " + std::to_string(value) + " is not in " +
+                       std::to_string(lo) + ".." + std::to_string(hi));
+}
+
+/// "--splat: 0 is not in 0.1..64"; NaN: "nan is not a number (0.1..64)".
+void number_range(const char* option, double value, double lo, double hi) {
+  const std::string range = number_text(lo) + ".." + number_text(hi);
+  if (std::isnan(value))
+    throw InvalidInput(std::string(option) + ": nan is not a number (" + range + ")");
+  if (value < lo || value > hi)
+    throw InvalidInput(std::string(option) + ": " + number_text(value) + " is not in " + range);
+}
+
+/// "--voxel-size: -1 is not > 0".
+void positive_number(const char* option, double value) {
+  if (!std::isfinite(value))
+    throw InvalidInput(std::string(option) + ": " + number_text(value) +
+                       " is not a number (a number > 0)");
+  if (!(value > 0))
+    throw InvalidInput(std::string(option) + ": " + number_text(value) + " is not > 0");
+}
+
+/// "--tau-image: -1 is not >= 0".
+void nonnegative_number(const char* option, double value) {
+  if (!std::isfinite(value))
+    throw InvalidInput(std::string(option) + ": " + number_text(value) +
+                       " is not a number (a number >= 0)");
+  if (value < 0)
+    throw InvalidInput(std::string(option) + ": " + number_text(value) + " is not >= 0");
+}
+
+/// "--border: 7 not in {6,26}".
+void member(const char* option, const std::string& value,
+            std::initializer_list<const char*> accepted) {
+  std::string list;
+  for (const char* a : accepted) {
+    if (value == a) return;
+    if (!list.empty()) list += ',';
+    list += a;
+  }
+  throw InvalidInput(std::string(option) + ": " + value + " not in {" + list + "}");
+}
+
+/// check_output_path of the CLI (its option name `option`, e.g. OUT): the extension (one of
+/// `extensions` unless empty) is a ValueError; a missing, read-only or non-folder parent, or a
+/// path that is a folder, an OSError, with the CLI's message.
+void check_output_path(const std::string& option, const std::string& path,
+                       const std::vector<std::string>& extensions) {
+  namespace fs = std::filesystem;
+  const std::string head = option + " " + path + ": ";
+  if (path.empty()) throw InvalidInput(head + "empty path");
+  if (!extensions.empty()) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
+      std::string list;
+      for (const auto& e : extensions) {
+        if (!list.empty()) list += ", ";
+        list += e;
+      }
+      throw InvalidInput(
+          head + (ext.empty() ? std::string("no extension") : "unsupported extension " + ext) +
+          " (expected " + list + ")");
+    }
+  }
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw IoError(head + "is a folder");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::exists(dir, ec)) throw IoError(head + "folder " + dir.string() + " does not exist");
+  if (!fs::is_directory(dir, ec)) throw IoError(head + dir.string() + " is not a folder");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw IoError(head + "folder " + dir.string() + " is not writable");
+}
+
+/// The volume format of an output (the CLI's check_volume_output): format= or the extension;
+/// compress= refused for a format without a compressed form.
+VolumeFormat volume_output(const std::string& path, const std::optional<std::string>& format,
+                           bool compress) {
+  std::optional<VolumeFormat> f;
+  if (format) {
+    member("--format", *format, {"vol", "binvox", "nrrd", "vti", "raw"});
+    for (VolumeFormat c : volume_formats())
+      if (to_string(c) == *format) f = c;
+  }
+  check_output_path("OUT", path, f ? std::vector<std::string>{} : volume_extensions());
+  const VolumeFormat fmt = f ? *f : *volume_format_from_extension(path);
+  if (compress && !volume_format_compresses(fmt)) {
+    std::string ok;
+    for (VolumeFormat c : volume_formats())
+      if (volume_format_compresses(c)) {
+        if (!ok.empty()) ok += ", ";
+        ok += volume_extension(c);
+      }
+    throw InvalidInput("--compress: " + volume_extension(fmt) +
+                       " has no compressed form (compressed: " + ok + ")");
+  }
+  return fmt;
 }
 
 /// Camera keyword arguments: ortho= / persp= (the CLI's --ortho / --persp values, text or a
@@ -217,10 +338,11 @@ NormalSpec normal_spec(const LoadedScene& ls, const std::string& text) {
 LoadOptions load_options(int res, double voxel_size, const std::string& components, bool allow_open,
                          bool allow_self_intersections, int border, const std::string& storage,
                          int padding, const std::string& method) {
-  if (res < 0 || res > kMaxResolution)
-    throw InvalidInput("--res " + std::to_string(res) + ": not in [1 - " +
-                       std::to_string(kMaxResolution) + "]");
-  if (!(voxel_size >= 0)) throw InvalidInput("--voxel-size: not a positive number");
+  if (res != 0) int_range("--res", res, 1, kMaxResolution);          // 0: the source's default
+  if (voxel_size != 0) positive_number("--voxel-size", voxel_size);  // 0: from res
+  member("--components", components, {"keep-all", "keep-largest", "fail"});
+  member("--border", std::to_string(border), {"6", "26"});
+  member("--storage", storage, {"auto", "dense", "packed"});
   LoadOptions o;
   o.resolution = res;
   o.voxel_size = voxel_size;
@@ -246,8 +368,7 @@ struct View {
 
 View compute_view(const LoadedScene& ls, const CameraArgs& cam, const std::string& criterion,
                   const std::string& rays, const NormalsArg& normals, int threads) {
-  if (threads < 0 || threads > 1024)
-    throw InvalidInput("--threads " + std::to_string(threads) + ": not in [0 - 1024]");
+  int_range("--threads", threads, 0, 1024);
   View v;
   v.camera = cam.make(ls.spec());
   v.criterion = option_value("--criterion", criterion, [&] { return Criterion::parse(criterion); });
@@ -340,13 +461,12 @@ MetricsOptions metrics_options(double tau_image, double tau_depth, double tau_cr
       {"--tau-cross", tau_cross},
       {"--min-inside", min_inside},
       {"--sheet-band", sheet_band}};
-  for (const auto& [name, value] : values)
-    if (!(value >= 0)) throw InvalidInput(std::string(name) + ": not a non-negative number");
+  for (const auto& [name, value] : values) nonnegative_number(name, value);
   return m;
 }
 
 void check_pixels_per_voxel(double ppv) {
-  if (!(ppv >= 0.05 && ppv <= 16.0)) throw InvalidInput("--pixels-per-voxel: not in [0.05 - 16]");
+  number_range("--pixels-per-voxel", ppv, 0.05, 16.0);
 }
 
 /// The exact reference of a view as `vox compare` / `vox render` compute it.
@@ -360,7 +480,7 @@ struct ReferenceResult {
 /// refused with the CLI's message.
 std::string resolve_reference(const LoadedScene& ls, const std::optional<std::string>& given) {
   if (!given) return all_geometry(ls) ? "mesh" : "cubes";
-  option_value("--reference", *given, [&] { return parse_reference(*given); });
+  member("--reference", *given, {"mesh", "cubes"});
   if (*given == "mesh" && is_volume_source(ls.description()))
     throw InvalidInput("--reference mesh: " + ls.description() +
                        " is a volume, it has no mesh (use --reference cubes, the default for "
@@ -688,24 +808,12 @@ N x 3 int32 view of the surface points, the order of every per-point array.)")
           [](const PyScene& s, const py::object& path, bool compress, const std::string& labels,
              const std::optional<std::string>& format) {
             const std::string p = path_text(path);
+            member("--labels", labels, {"object-id", "class"});
+            const VolumeFormat fmt = volume_output(p, format, compress);
             return locked(s, [&] {
               VolumeWriteOptions o;
               o.compress = compress;
-              if (labels != "object-id" && labels != "class")
-                throw InvalidInput("--labels " + labels + ": not one of object-id, class");
               o.labels = labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;
-              std::optional<VolumeFormat> f;
-              for (VolumeFormat c : {VolumeFormat::Vol, VolumeFormat::Binvox, VolumeFormat::Nrrd,
-                                     VolumeFormat::Vti, VolumeFormat::Raw})
-                if (format && to_string(c) == *format) f = c;
-              if (format && !f)
-                throw InvalidInput("--format " + *format +
-                                   ": not one of vol, binvox, nrrd, vti, raw");
-              if (!f && !volume_format_from_extension(p))
-                throw InvalidInput(p +
-                                   ": unknown volume extension (.vol, .binvox, .nrrd, .vti, "
-                                   ".raw) and no --format");
-              const VolumeFormat fmt = f ? *f : *volume_format_from_extension(p);
               if (o.labels == VolumeLabels::Class || fmt == VolumeFormat::Vti)
                 o.classes = &s.ls.dense().labels;
               return write_volume(p, s.ls.dense().scene, o, fmt);
@@ -802,7 +910,9 @@ limit, bad option) or OSError (unreadable file) with the CLI's message.)");
         auto a = py::array_t<std::uint16_t, py::array::f_style | py::array::forcecast>::ensure(ids);
         if (!a || a.ndim() != 3)
           throw InvalidInput("ids: expected a 3-d integer array indexed [i, j, k]");
-        if (!(voxel_size > 0)) throw InvalidInput("--voxel-size: not a positive number");
+        positive_number("--voxel-size", voxel_size);
+        member("--border", std::to_string(border), {"6", "26"});
+        member("--storage", storage, {"auto", "dense", "packed"});
         GridSpec spec;
         for (int d = 0; d < 3; ++d) spec.dims[d] = static_cast<int>(a.shape(d));
         spec.h = voxel_size;
@@ -903,6 +1013,8 @@ voxel_size, notes. Raises OSError "<file>: <defect>" for a truncated or corrupt 
          bool compress, const std::string& labels, const std::optional<py::array>& classes,
          const std::optional<std::string>& format) {
         const std::string p = path_text(path);
+        member("--labels", labels, {"object-id", "class"});
+        const VolumeFormat fmt = volume_output(p, format, compress);
         auto a = py::array_t<std::uint16_t, py::array::f_style | py::array::forcecast>::ensure(ids);
         if (!a || a.ndim() != 3)
           throw InvalidInput("ids: expected a 3-d integer array indexed [i, j, k]");
@@ -921,8 +1033,7 @@ voxel_size, notes. Raises OSError "<file>: <defect>" for a truncated or corrupt 
         Grid3<Label> cls;
         VolumeWriteOptions o;
         o.compress = compress;
-        if (labels != "object-id" && labels != "class")
-          throw InvalidInput("--labels " + labels + ": not one of object-id, class");
+        member("--labels", labels, {"object-id", "class"});
         o.labels = labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;
         if (classes) {
           auto c = py::array_t<std::uint8_t, py::array::f_style | py::array::forcecast>::ensure(
@@ -939,13 +1050,7 @@ voxel_size, notes. Raises OSError "<file>: <defect>" for a truncated or corrupt 
         } else if (o.labels == VolumeLabels::Class) {
           throw InvalidInput("labels='class' needs classes= (or write a Scene with Scene.write)");
         }
-        std::optional<VolumeFormat> f;
-        for (VolumeFormat c : {VolumeFormat::Vol, VolumeFormat::Binvox, VolumeFormat::Nrrd,
-                               VolumeFormat::Vti, VolumeFormat::Raw})
-          if (format && to_string(c) == *format) f = c;
-        if (format && !f)
-          throw InvalidInput("--format " + *format + ": not one of vol, binvox, nrrd, vti, raw");
-        return nogil([&] { return write_volume(p, sc, o, f); });
+        return nogil([&] { return write_volume(p, sc, o, fmt); });
       },
       py::arg("path"), py::arg("ids"), py::kw_only(), py::arg("origin") = py::none(),
       py::arg("voxel_size") = 1.0, py::arg("compress") = false, py::arg("labels") = "object-id",
@@ -968,8 +1073,7 @@ extension (.vol .binvox .nrrd .vti .raw) or format=; returns the writer's notes.
   m.def(
       "check",
       [](const PyScene& s, int examples) {
-        if (examples < 0 || examples > 1000)
-          throw InvalidInput("--examples " + std::to_string(examples) + ": not in [0 - 1000]");
+        int_range("--examples", examples, 0, 1000);
         auto all = locked(s, [&] {
           CheckOptions opt;
           opt.max_examples = examples;
@@ -1212,13 +1316,10 @@ nested at the dots of the CSV column names (coverage.median is cells.csv's cover
         const MetricsOptions mo =
             metrics_options(tau_image, tau_depth, tau_cross, min_inside, sheet_band);
         if (pixels_per_voxel) check_pixels_per_voxel(*pixels_per_voxel);
-        if (size < 16 || size > 8192)
-          throw InvalidInput("--size " + std::to_string(size) + ": not in [16 - 8192]");
+        int_range("--size", size, 16, 8192);
         const std::string ref = resolve_reference(s.ls, reference);
-        if (image != "points" && image != "exact" && image != "panel" && image != "overlay")
-          throw InvalidInput("--image " + image + ": not one of points, exact, panel, overlay");
-        if (splat && !(*splat >= 0.1 && *splat <= 64.0))
-          throw InvalidInput("--splat: not in [0.1 - 64]");
+        member("--image", image, {"points", "exact", "panel", "overlay"});
+        if (splat) number_range("--splat", *splat, 0.1, 64.0);
         std::string crop_text;
         if (crop) {
           for (int v : *crop) {

@@ -181,3 +181,76 @@ def test_threads_give_the_same_answers(spheres):
     np.testing.assert_array_equal(one["state"], want[0])
     for w, g in zip(want, got):
         np.testing.assert_array_equal(w, g)
+
+
+# Every option value the CLI checks (CLI11 validators, experiments/cli/common.cpp) is refused by
+# the module with the CLI's message: (module call, the failing `vox` command).
+SPHERES = ("paper:two-spheres", "--res", "20")
+OPTION_CASES = [
+    (dict(f="voxelize", res=-3), ("check", "paper:two-spheres", "--res", "-3")),
+    (dict(f="voxelize", res=40000), ("check", "paper:two-spheres", "--res", "40000")),
+    (dict(f="voxelize", voxel_size=-1), ("check", "paper:two-spheres", "--voxel-size", "-1")),
+    (dict(f="voxelize", border=7), ("check", "paper:two-spheres", "--border", "7")),
+    (dict(f="voxelize", storage="x"), ("check", "paper:two-spheres", "--storage", "x")),
+    (dict(f="voxelize", components="x"), ("check", "paper:two-spheres", "--components", "x")),
+    (dict(f="visible", ortho=(0, 0, -1, 0, 0, -1)),
+     ("visible", *SPHERES, "--ortho", "0,0,-1,0,0,-1")),
+    (dict(f="visible", ortho="0,0,-1", threads=-1),
+     ("visible", *SPHERES, "--ortho", "0,0,-1", "--threads", "-1")),
+    (dict(f="visible", ortho="0,0,-1", reference="foo"),
+     ("visible", *SPHERES, "--ortho", "0,0,-1", "--reference", "foo")),
+    (dict(f="compare", ortho="0,0,-1", tau_image=-1),
+     ("compare", *SPHERES, "--ortho", "0,0,-1", "--tau-image", "-1")),
+    (dict(f="compare", ortho="0,0,-1", sheet_band=-0.5),
+     ("compare", *SPHERES, "--ortho", "0,0,-1", "--sheet-band", "-0.5")),
+    (dict(f="compare", ortho="0,0,-1", pixels_per_voxel=100),
+     ("compare", *SPHERES, "--ortho", "0,0,-1", "--pixels-per-voxel", "100")),
+    (dict(f="render", ortho="0,0,-1", size=3), ("render", *SPHERES, "--ortho", "0,0,-1",
+                                                 "--size", "3", "-o", "{tmp}/x.png")),
+    (dict(f="render", ortho="0,0,-1", image="foo"), ("render", *SPHERES, "--ortho", "0,0,-1",
+                                                      "--image", "foo", "-o", "{tmp}/x.png")),
+    (dict(f="render", ortho="0,0,-1", splat=0), ("render", *SPHERES, "--ortho", "0,0,-1",
+                                                  "--splat", "0", "-o", "{tmp}/x.png")),
+    (dict(f="check", examples=-1), ("check", *SPHERES, "--examples", "-1")),
+    (dict(f="write", path="{tmp}/x.foo"), ("convert", *SPHERES, "{tmp}/x.foo")),
+    (dict(f="write", path="{tmp}/x"), ("convert", *SPHERES, "{tmp}/x")),
+    (dict(f="write", path="{tmp}/x.binvox", compress=True),
+     ("convert", *SPHERES, "{tmp}/x.binvox", "--compress")),
+    (dict(f="write", path="{tmp}/x.vol", labels="ids"),
+     ("convert", *SPHERES, "{tmp}/x.vol", "--labels", "ids")),
+    (dict(f="write", path="{tmp}/x.vol", format="xyz"),
+     ("convert", *SPHERES, "{tmp}/x.vol", "--format", "xyz")),
+]
+
+
+@pytest.mark.parametrize("call,command", OPTION_CASES, ids=lambda c: str(c)[:60])
+def test_option_values_are_refused_as_the_cli(tmp_path, call, command):
+    kw = {k: (v.format(tmp=tmp_path) if isinstance(v, str) else v) for k, v in call.items()}
+    f = kw.pop("f")
+    with pytest.raises(ValueError) as e:
+        if f == "voxelize":
+            libvox.voxelize("paper:two-spheres", **{"res": 20, **kw})
+        else:
+            scene = libvox.voxelize("paper:two-spheres", res=20)
+            if f == "write":
+                scene.write(kw.pop("path"), **kw)
+            else:
+                getattr(libvox, f)(scene, **kw)
+    assert str(e.value) == cli_error(*[a.format(tmp=tmp_path) for a in command])
+
+
+def test_unwritable_outputs_are_refused_before_work_as_the_cli(tmp_path):
+    """An output folder that does not exist, or a path that is a folder: OSError with the CLI's
+    message, and nothing written (write_volume and Scene.write check before writing)."""
+    scene = libvox.voxelize("paper:two-spheres", res=20)
+    ids = np.ones((2, 2, 2), dtype=np.uint16)
+    for path in [tmp_path / "no" / "x.vol", tmp_path]:
+        for write in (lambda p: scene.write(p, format="vol"),
+                      lambda p: libvox.write_volume(p, ids, format="vol")):
+            with pytest.raises(OSError) as e:
+                write(path)
+            assert str(e.value) == cli_error("convert", *SPHERES, path, "--format", "vol")
+    with pytest.raises(ValueError) as e:
+        libvox.write_volume(tmp_path / "x.raw", ids, compress=True)
+    assert "--compress: .raw has no compressed form" in str(e.value)
+    assert list(tmp_path.iterdir()) == []
