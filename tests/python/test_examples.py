@@ -2,6 +2,7 @@
 """The Python examples (libvox/examples/python) run as a user runs them and succeed."""
 
 import os
+import pathlib
 import subprocess
 import sys
 
@@ -53,6 +54,10 @@ def test_quickstart_notebook_runs_headless(tmp_path):
     shutil.copy(EXAMPLES / "quickstart.ipynb", nb)  # the executed copy goes to tmp_path
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}  # the inline backend
     env["VOX_SHARED_MESHES"] = str(SHARED_MESHES)
+    # the kernel runs in tmp_path: a relative PYTHONPATH (PYTHONPATH=build/python, as
+    # docs/python.md runs these tests) must not lose the module there
+    env["PYTHONPATH"] = os.pathsep.join(str(pathlib.Path(p).resolve())
+                                        for p in env.get("PYTHONPATH", "").split(os.pathsep) if p)
     r = subprocess.run([nbconvert, "--to", "notebook", "--execute", "--output", "executed.ipynb",
                         str(nb)], env=env, cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
