@@ -34,6 +34,16 @@ foreach(dir ${VOX_TEST_DIRS})
   endif()
 endforeach()
 
+# The Slurm job of `vox run --slurm` / `vox conjecture --slurm` on a real single-node Slurm
+# brought up on loopback (tests/cluster/cluster_test.sh, about 75 s). Skipped (exit 77)
+# without Debian's slurm-wlm and munge or without root; `./vox test-cluster` installs them and
+# runs it alone (CTest label cluster).
+add_test(NAME cluster.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/cluster_test.sh $<TARGET_FILE:vox>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster.slurm PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900
+                     RUN_SERIAL TRUE)
+
 # PackedChecks.ComparisonsAreNotVacuous counts the failures the other PackedChecks tests
 # compared, so it needs them in the same process (CTest runs each discovered test alone, where
 # it skips): run the whole suite once more as one test.

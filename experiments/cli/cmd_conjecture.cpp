@@ -14,8 +14,10 @@
 #include "common.hpp"
 #include "conjecture/sweep.hpp"
 #include "shard_option.hpp"
+#include "slurm_option.hpp"
 #include "visible.hpp"
 #include "vox/io/points.hpp"
+#include "vox/scene/load.hpp"
 
 namespace vox::cli {
 
@@ -31,6 +33,7 @@ struct ConjArgs {
   harness::Shard shard;
   std::vector<std::string> merge;
   bool force = false, quiet = false;
+  SlurmArgs slurm;
 };
 
 fs::path find_config(const std::string& arg) {
@@ -90,17 +93,41 @@ Runner add_conjecture(CLI::App& app) {
                   "experiments/configs/conjecture/ (default: canonical)");
   sub->add_option("--out", a->out,
                   "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/)");
-  add_shard_option(*sub, a->shard, "Run only the shapes with index % N == I");
+  add_shard_option(*sub, a->shard,
+                   "Run only the I-th of N balanced shards (shapes weighted by resolution^3)");
   sub->add_option("--merge", a->merge,
                   "Join these shard folders into --out (default results/<name>/) instead of "
                   "running")
       ->expected(1, -1);
   sub->add_flag("--force", a->force, "Recompute shapes that are already finished");
   sub->add_flag("--quiet", a->quiet, "No progress line");
+  add_slurm_options(*sub, a->slurm);
   return [=]() {
+    check_slurm_args(*sub, a->slurm);
+    if (!a->slurm.dir.empty() && !a->merge.empty())
+      throw UsageError("--slurm " + a->slurm.dir + ": not with --merge");
     const fs::path path = find_config(a->config);
     const conjecture::StudyConfig cfg = conjecture::load_study_config(path);
     for (const auto& n : cfg.notes) std::printf("note: %s\n", n.c_str());
+    if (!a->slurm.dir.empty()) {
+      const std::vector<conjecture::ShapeSpec> shapes = conjecture::shape_list(cfg);
+      harness::SlurmSweep sw;
+      sw.kind = "conjecture";
+      sw.name = cfg.name;
+      sw.vox = vox_program();
+      sw.config = fs::absolute(path).lexically_normal().string();
+      sw.out = fs::absolute(a->out.empty() ? fs::path("results") / cfg.name : fs::path(a->out))
+                   .lexically_normal();
+      sw.weights = conjecture::shape_weights(shapes);
+      int r = 0;
+      for (const auto& s : shapes) r = std::max(r, s.resolution);
+      GridSpec g;
+      g.dims = {r + 2, r + 2, r + 2};
+      sw.peak_bytes = estimate_memory(g, Storage::Dense);
+      sw.weight_rule = "resolution^3";
+      make_slurm_job(a->slurm, sw);
+      return 0;
+    }
     if (!a->merge.empty()) {
       const fs::path out = a->out.empty() ? fs::path("results") / cfg.name : fs::path(a->out);
       std::vector<fs::path> dirs(a->merge.begin(), a->merge.end());

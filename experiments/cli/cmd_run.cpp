@@ -15,6 +15,7 @@
 #include "config.hpp"
 #include "runner.hpp"
 #include "shard_option.hpp"
+#include "slurm_option.hpp"
 
 namespace vox::cli {
 
@@ -24,6 +25,7 @@ struct RunArgs {
   std::string config, out;
   harness::Shard shard;
   bool force = false, no_plots = false, quiet = false;
+  SlurmArgs slurm;
 };
 
 }  // namespace
@@ -52,11 +54,36 @@ Runner add_run(CLI::App& app) {
   sub->add_option("--out", a->out,
                   "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/; "
                   "without CONFIG: DIR/<name>/)");
-  add_shard_option(*sub, a->shard, "Run only the cells with index % N == I");
+  add_shard_option(*sub, a->shard,
+                   "Run only the I-th of N balanced shards (cells weighted by resolution^3)");
   sub->add_flag("--force", a->force, "Recompute cells that are already finished");
   sub->add_flag("--no-plots", a->no_plots, "Do not run experiments/plot.py");
   sub->add_flag("--quiet", a->quiet, "No progress lines");
+  add_slurm_options(*sub, a->slurm);
   return [=]() {
+    check_slurm_args(*sub, a->slurm);
+    if (!a->slurm.dir.empty()) {
+      if (a->config.empty())
+        throw UsageError("--slurm " + a->slurm.dir + ": needs a CONFIG (one sweep per job)");
+      const harness::Config cfg = harness::load_config(a->config);
+      const std::vector<harness::Cell> cells = harness::expand(cfg);
+      harness::SlurmSweep sw;
+      sw.kind = "run";
+      sw.name = cfg.name;
+      sw.vox = vox_program();
+      sw.config = std::filesystem::is_regular_file(a->config)
+                      ? std::filesystem::absolute(a->config).lexically_normal().string()
+                      : a->config;
+      sw.out =
+          std::filesystem::absolute(a->out.empty() ? std::filesystem::path("results") / cfg.name
+                                                   : std::filesystem::path(a->out))
+              .lexically_normal();
+      sw.weights = harness::cell_weights(cells);
+      sw.peak_bytes = harness::experiment_peak_bytes(cfg, cells);
+      sw.weight_rule = "resolution^3 (64^3 without a resolution axis)";
+      make_slurm_job(a->slurm, sw);
+      return 0;
+    }
     std::vector<std::string> names;
     if (a->config.empty())
       names = {"paper-fig6", "paper-fig7", "normals"};

@@ -610,8 +610,10 @@ ShapeRows process_shape(const StudyConfig& cfg, std::size_t order, const ShapeSp
   return out;
 }
 
-harness::SweepMeta sweep_meta(const StudyConfig& cfg, std::size_t shapes, harness::Shard shard) {
-  return {cfg.name, "conjecture", cfg.description, cfg.source, cfg.text, shapes, shard};
+harness::SweepMeta sweep_meta(const StudyConfig& cfg, std::size_t shapes, harness::Shard shard,
+                              std::vector<double> totals = {}) {
+  return {cfg.name, "conjecture", cfg.description, cfg.source,
+          cfg.text, shapes,       shard,           std::move(totals)};
 }
 
 using RowMap = std::map<std::size_t, std::vector<std::vector<std::string>>>;  // by order
@@ -814,6 +816,13 @@ void plot_thickness(const fs::path& dir, std::vector<std::string>& notes) {
 
 // --- run ------------------------------------------------------------------------------------
 
+std::vector<double> shape_weights(const std::vector<ShapeSpec>& shapes) {
+  std::vector<double> w;
+  w.reserve(shapes.size());
+  for (const auto& s : shapes) w.push_back(std::pow(static_cast<double>(s.resolution), 3));
+  return w;
+}
+
 StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   const harness::Shard shard{opt.shard_index, opt.shard_count};
   shard.check();
@@ -821,12 +830,14 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   StudyReport rep;
   rep.notes = cfg.notes;
   const std::vector<ShapeSpec> all = shape_list(cfg);
-  std::vector<std::size_t> mine;
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (shard.owns(i)) mine.push_back(i);
+  // The shapes of the I-th of N balanced shards (by resolution^3: shape_weights).
+  const std::vector<double> weights = shape_weights(all);
+  const std::vector<std::size_t> mine = shard.items(weights);
   rep.shapes = mine.size();
   fs::create_directories(opt.out);
-  const harness::SweepMeta meta = sweep_meta(cfg, all.size(), shard);
+  const harness::SweepMeta meta = sweep_meta(
+      cfg, all.size(), shard,
+      shard.sharded() ? harness::shard_totals(weights, shard.count) : std::vector<double>{});
 
   if (const std::size_t n = harness::remove_stale_temporaries(opt.out))
     rep.notes.push_back("removed " + std::to_string(n) + " temporary file" + (n > 1 ? "s" : "") +
@@ -915,9 +926,24 @@ void merge_study(const StudyConfig& cfg, const fs::path& out, const std::vector<
   harness::check_shards(shards, harness::hex64(harness::fnv1a64(cfg.text)));
   Tables tab;
   fs::create_directories(out);
+  const std::vector<double> weights = shape_weights(shape_list(cfg));
+  std::map<int, std::vector<int>> owners;  // by shard count
   for (const auto& d : shards) {
     Tables t;
     t.load(d);
+    // Every shape of a shard folder is a shape of that balanced shard.
+    const std::optional<harness::MetaRecord> meta = harness::read_meta(d);
+    if (const auto sh = meta && meta->shard ? harness::Shard::parse(*meta->shard)
+                                            : std::optional<harness::Shard>()) {
+      auto it = owners.find(sh->count);
+      if (it == owners.end())
+        it = owners.emplace(sh->count, harness::balanced_shards(weights, sh->count)).first;
+      for (const auto& [order, row] : t.shapes)
+        if (order >= it->second.size() || it->second[order] != sh->index)
+          throw InvalidInput("merge: " + (d / "shapes.csv").string() + ": shape " +
+                             std::to_string(order) + " is not a shape of shard " + sh->label() +
+                             " (shards of another assignment)");
+    }
     tab.shapes.merge(t.shapes);
     tab.cases.merge(t.cases);
     tab.dis.merge(t.dis);

@@ -10,12 +10,14 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <utility>
 
 #include "build_info.hpp"
 #include "cell.hpp"
 #include "report.hpp"
 #include "run_info.hpp"
 #include "scene_state.hpp"
+#include "slurm.hpp"
 #include "sweep_dir.hpp"
 #include "text_util.hpp"
 #include "vox/core/error.hpp"
@@ -28,8 +30,10 @@ using cli::Stopwatch;
 
 namespace {
 
-SweepMeta sweep_meta(const Config& cfg, std::size_t cells, Shard shard) {
-  return {cfg.name, "experiment", cfg.description, cfg.source, cfg.text, cells, shard};
+SweepMeta sweep_meta(const Config& cfg, std::size_t cells, Shard shard,
+                     std::vector<double> totals = {}) {
+  return {cfg.name, "experiment", cfg.description, cfg.source,
+          cfg.text, cells,        shard,           std::move(totals)};
 }
 
 /// Remove the files of images/ and ray_pairs/ named by a cell key ("<16 hex digits>." or
@@ -64,9 +68,10 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
   RunReport rep;
   rep.notes = cfg.notes;
   const std::vector<Cell> all = expand(cfg);
+  // The cells of the I-th of N balanced shards (by resolution^3: slurm.hpp, cell_weights).
+  const std::vector<double> weights = cell_weights(all);
   std::vector<const Cell*> mine;
-  for (const auto& c : all)
-    if (shard.owns(c.index)) mine.push_back(&c);
+  for (const std::size_t i : shard.items(weights)) mine.push_back(&all[i]);
   rep.cells = mine.size();
   fs::create_directories(opt.out);
   const std::vector<std::string> header = header_of(cfg);
@@ -108,7 +113,9 @@ RunReport run_experiment(const Config& cfg, const RunOptions& opt) {
   // cells.csv holds only reusable rows before meta.json names this build: a run killed in
   // between cannot leave rows of another build under this build's stamp.
   flush();
-  write_meta(opt.out, sweep_meta(cfg, all.size(), shard));
+  write_meta(opt.out, sweep_meta(cfg, all.size(), shard,
+                                 shard.sharded() ? shard_totals(weights, shard.count)
+                                                 : std::vector<double>{}));
 
   // SIGINT / SIGTERM (install_interrupt_cleanup) end the run after the current cell: every
   // finished cell is in cells.csv (and no image is half-written).
@@ -164,8 +171,12 @@ void merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, bool p
   const std::size_t cells = *first.cells;
   Table merged;
   std::map<std::size_t, std::vector<std::string>> rows;
+  std::map<std::size_t, std::pair<Shard, fs::path>> from;  // the shard folder of each row
   for (const auto& d : dirs) {
     const Table tab = read_csv(d / "cells.csv");
+    const std::optional<MetaRecord> meta = read_meta(d);
+    const std::optional<Shard> shard =
+        meta && meta->shard ? Shard::parse(*meta->shard) : std::optional<Shard>();
     if (merged.header.empty())
       merged.header = tab.header;
     else if (tab.header != merged.header)
@@ -175,6 +186,7 @@ void merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, bool p
       const std::size_t i = std::stoul(r[ci]);
       if (!rows.emplace(i, r).second)
         throw InvalidInput("merge: cell " + r[ci] + " appears in two shards");
+      if (shard) from[i] = {*shard, d};
     }
     copy_subfolder(d, out, "ray_pairs");  // config key ray_pairs: the pair cells' files
     copy_subfolder(d, out, "images");
@@ -188,6 +200,20 @@ void merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, bool p
   if (source.rfind("builtin:", 0) == 0 || base.empty())
     base = fs::path(VOX_HARNESS_SOURCE_DIR) / "experiments" / "configs";
   Config cfg = parse_config(*first.config, source, base);
+  // Every row of a shard folder is a cell of that balanced shard (not, e.g., of a vox that
+  // cut shards otherwise).
+  const std::vector<Cell> all = expand(cfg);
+  std::map<int, std::vector<int>> owners;  // by shard count
+  for (const auto& [i, sd] : from) {
+    const auto& [shard, dir] = sd;
+    auto it = owners.find(shard.count);
+    if (it == owners.end())
+      it = owners.emplace(shard.count, balanced_shards(cell_weights(all), shard.count)).first;
+    if (i >= it->second.size() || it->second[i] != shard.index)
+      throw InvalidInput("merge: " + (dir / "cells.csv").string() + ": cell " + std::to_string(i) +
+                         " is not a cell of shard " + shard.label() +
+                         " (shards of another assignment)");
+  }
   for (auto& [i, r] : rows) merged.rows.push_back(r);
   fs::create_directories(out);
   write_file_atomic(out / "cells.csv", to_csv(merged));

@@ -3,6 +3,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
 #include <set>
 #include <thread>
 #include <utility>
@@ -47,6 +51,53 @@ void Shard::check() const {
                        ": expected I/N with 0 <= I < N");
 }
 
+std::vector<std::size_t> Shard::items(const std::vector<double>& weights) const {
+  check();
+  std::vector<std::size_t> mine;
+  if (!sharded()) {
+    mine.resize(weights.size());
+    for (std::size_t i = 0; i < mine.size(); ++i) mine[i] = i;
+    return mine;
+  }
+  const std::vector<int> owner = balanced_shards(weights, count);
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    if (owner[i] == index) mine.push_back(i);
+  return mine;
+}
+
+std::vector<int> balanced_shards(const std::vector<double>& weights, int count) {
+  if (count < 1) throw InvalidInput("shards: the count must be at least 1");
+  std::vector<std::size_t> order(weights.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    if (!(weights[i] > 0) || !std::isfinite(weights[i]))
+      throw InvalidInput("shards: item " + std::to_string(i) + " has weight " +
+                         std::to_string(weights[i]) + " (expected a finite weight > 0)");
+    order[i] = i;
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return weights[a] > weights[b]; });
+  // Min-heap of (total, shard): the least loaded shard, the lower index on equal totals.
+  using Load = std::pair<double, int>;
+  std::priority_queue<Load, std::vector<Load>, std::greater<Load>> heap;
+  for (int s = 0; s < count; ++s) heap.push({0.0, s});
+  std::vector<int> owner(weights.size(), 0);
+  for (const std::size_t i : order) {
+    auto [total, s] = heap.top();
+    heap.pop();
+    owner[i] = s;
+    heap.push({total + weights[i], s});
+  }
+  return owner;
+}
+
+std::vector<double> shard_totals(const std::vector<double>& weights, int count) {
+  const std::vector<int> owner = balanced_shards(weights, count);
+  std::vector<double> totals(static_cast<std::size_t>(count), 0.0);
+  for (std::size_t i = 0; i < owner.size(); ++i)
+    totals[static_cast<std::size_t>(owner[i])] += weights[i];
+  return totals;
+}
+
 // --- meta.json ------------------------------------------------------------------------------
 
 std::string meta_json(const SweepMeta& m) {
@@ -58,6 +109,10 @@ std::string meta_json(const SweepMeta& m) {
   j["config_hash"] = hex64(fnv1a64(m.text));
   j["cells"] = m.cells;
   if (m.shard.sharded()) j["shard"] = m.shard.label();
+  if (m.shard.sharded() && !m.shard_totals.empty()) {
+    j["shard_weight"] = m.shard_totals[static_cast<std::size_t>(m.shard.index)];
+    j["shard_weights"] = m.shard_totals;
+  }
   j["git_revision"] = git_revision();
   j["build"] = build_stamp();
   nlohmann::ordered_json versions = nlohmann::ordered_json::object();

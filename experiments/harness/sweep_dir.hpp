@@ -7,7 +7,8 @@
 ///
 /// meta.json keys: name, kind ("experiment" or "conjecture"), description, config_source,
 /// config_hash (FNV-1a 64 of the config text), cells (the sweep's items: experiment cells, or
-/// the conjecture's shapes), shard ("I/N", only in a shard folder), git_revision, build
+/// the conjecture's shapes), shard ("I/N", only in a shard folder; with shard_weight and
+/// shard_weights, the balance of balanced_shards), git_revision, build
 /// (build_stamp), versions (libraries at configure time), machine, config (the text), date.
 
 #include <cstddef>
@@ -19,14 +20,14 @@
 
 namespace vox::harness {
 
-/// Shard I of N: the items whose index % N == I. {0, 1} is the whole sweep.
+/// Shard I of N: the I-th of N balanced shards (balanced_shards: similar total weight, not
+/// equal counts). {0, 1} is the whole sweep.
 struct Shard {
   int index = 0, count = 1;
   bool sharded() const { return count > 1; }
-  /// Item `i` belongs to this shard.
-  bool owns(std::size_t i) const {
-    return static_cast<int>(i % static_cast<std::size_t>(count)) == index;
-  }
+  /// The items of this shard, in increasing index, among the items of `weights` (weights[i]:
+  /// the cost of item i): those balanced_shards(weights, count) gives to `index`.
+  std::vector<std::size_t> items(const std::vector<double>& weights) const;
   /// "I/N" (as meta.json records it), "" for the whole sweep.
   std::string label() const;
   /// "shard-I-of-N" (the default subfolder of a shard), "" for the whole sweep.
@@ -40,6 +41,16 @@ struct Shard {
   void check() const;
 };
 
+/// The shard (0 .. count-1) of every item: longest processing time first. Items in decreasing
+/// weight (equal weights: lower index first) each go to the shard with the least total weight
+/// so far (equal totals: the lower shard). A pure function of the weights and the count, so
+/// every shard and the merge compute the same assignment; every shard gets an item when there
+/// are at least `count` items. \throws InvalidInput unless count >= 1 and every weight is
+/// finite and > 0.
+std::vector<int> balanced_shards(const std::vector<double>& weights, int count);
+/// The total weight of each of the `count` shards of balanced_shards(weights, count).
+std::vector<double> shard_totals(const std::vector<double>& weights, int count);
+
 /// What meta.json records about a sweep.
 struct SweepMeta {
   std::string name;
@@ -49,6 +60,9 @@ struct SweepMeta {
   std::string text;    ///< the config text (hashed)
   std::size_t cells = 0;
   Shard shard;
+  /// A shard's folder: the total weight of every shard (balanced_shards), recorded as
+  /// shard_weight (this shard's) and shard_weights (all) in meta.json.
+  std::vector<double> shard_totals;
 };
 
 /// The meta.json text of `meta` (adds git revision, build stamp, versions, machine, date).

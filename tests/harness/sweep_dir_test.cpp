@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <set>
 #include <string>
 #include <vector>
@@ -51,15 +54,19 @@ TEST(SweepDirShard, OwnershipLabelAndFolder) {
   EXPECT_FALSE(whole.sharded());
   EXPECT_EQ(whole.label(), "");
   EXPECT_EQ(whole.folder(), "");
-  // Every item belongs to exactly one of the shards of 3 (index % 3).
+  // Every item belongs to exactly one of the shards of 3, as balanced_shards says.
   const Shard s[] = {{0, 3}, {1, 3}, {2, 3}};
-  for (std::size_t i = 0; i < 30; ++i) {
-    int owners = 0;
-    for (const Shard& t : s) owners += t.owns(i);
-    EXPECT_EQ(owners, 1) << i;
-    EXPECT_TRUE(s[i % 3].owns(i));
-    EXPECT_TRUE(whole.owns(i));
-  }
+  std::vector<double> w;
+  for (int i = 0; i < 30; ++i) w.push_back(1 + (i * 7) % 5);
+  const std::vector<int> owner = balanced_shards(w, 3);
+  std::vector<int> owners(30, 0);
+  for (int k = 0; k < 3; ++k)
+    for (const std::size_t i : s[k].items(w)) {
+      ++owners[i];
+      EXPECT_EQ(owner[i], k) << i;
+    }
+  for (std::size_t i = 0; i < 30; ++i) EXPECT_EQ(owners[i], 1) << i;
+  EXPECT_EQ(whole.items(w).size(), 30u);
   EXPECT_EQ(s[1].label(), "1/3");
   EXPECT_EQ(s[1].folder(), "shard-1-of-3");
   EXPECT_NE(error_of<InvalidInput>([] {
@@ -78,8 +85,9 @@ std::set<std::string> keys_of(const std::string& text) {
 
 TEST(SweepDirMeta, BothKindsWriteTheSameKeysAndReadBack) {
   const std::string text = "name: x\ndescription: \"quote \\\" and\\nnewline\"\n";
-  const SweepMeta run{"x", "experiment", "a \"run\"\nwith a newline", "cfg/x.yaml", text, 8, {}};
-  const SweepMeta conj{"c", "conjecture", "", "c.yaml", "kind: conjecture\n", 12504, {1, 4}};
+  const SweepMeta run{"x", "experiment", "a \"run\"\nwith a newline", "cfg/x.yaml", text, 8, {},
+                      {}};
+  const SweepMeta conj{"c", "conjecture", "", "c.yaml", "kind: conjecture\n", 12504, {1, 4}, {}};
   const std::string a = meta_json(run), b = meta_json(conj);
   std::set<std::string> want = {"name",        "kind",    "description",  "config_source",
                                 "config_hash", "cells",   "git_revision", "build",
@@ -132,7 +140,7 @@ TEST(SweepDirMeta, ABrokenMetaJsonIsNamed) {
 
 TEST(SweepDirMerge, ShardsMustShareOneConfigAndAppearOnce) {
   TempDir dir("vox_sweep_dir");
-  const SweepMeta a{"x", "experiment", "", "x.yaml", "name: x\n", 4, {0, 2}};
+  const SweepMeta a{"x", "experiment", "", "x.yaml", "name: x\n", 4, {0, 2}, {}};
   SweepMeta b = a;
   b.shard = {1, 2};
   SweepMeta c = a;
@@ -168,6 +176,48 @@ TEST(SweepDirMerge, ShardsMustShareOneConfigAndAppearOnce) {
   EXPECT_EQ(m, "merge: incomplete: 3 of 5 cells (missing: 1 3)");
   check_complete(
       2, [](std::size_t) { return true; }, "cells", [](std::size_t) { return std::string(); });
+}
+
+// An independent oracle for LPT: a plain loop over the items sorted by weight (stable), each
+// going to the first shard of the smallest total.
+std::vector<int> lpt_oracle(const std::vector<double>& w, int n) {
+  std::vector<std::size_t> order(w.size());
+  for (std::size_t i = 0; i < w.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return w[a] > w[b]; });
+  std::vector<double> tot(static_cast<std::size_t>(n), 0);
+  std::vector<int> owner(w.size());
+  for (const auto i : order) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < tot.size(); ++k)
+      if (tot[k] < tot[best]) best = k;
+    owner[i] = static_cast<int>(best);
+    tot[best] += w[i];
+  }
+  return owner;
+}
+
+TEST(SweepDirShard, BalancedShardsAreLongestFirstAndBalanced) {
+  // Hand-made: weights 8, 1, 1, 4, 4, 1, 1 in 2 shards. Longest first: 8 -> 0; 4 -> 1; 4 -> 1
+  // (4 < 8); then the 1s: index 1 -> 0 (8 = 8, lower shard), 2 -> 1, 5 -> 0, 6 -> 1.
+  EXPECT_EQ(balanced_shards({8, 1, 1, 4, 4, 1, 1}, 2), (std::vector<int>{0, 0, 1, 1, 1, 0, 1}));
+  EXPECT_EQ(shard_totals({8, 1, 1, 4, 4, 1, 1}, 2), (std::vector<double>{10, 10}));
+  // The resolutions of a sweep (r^3 of 16, 24, 32 repeated): against the oracle, and within
+  // the LPT bound (max <= mean + largest weight).
+  std::vector<double> w;
+  for (int i = 0; i < 301; ++i) w.push_back(std::pow(16.0 + 8 * (i % 3), 3));
+  for (const int n : {1, 2, 3, 4, 7, 400}) {
+    SCOPED_TRACE(n);
+    EXPECT_EQ(balanced_shards(w, n), lpt_oracle(w, n));
+    const std::vector<double> t = shard_totals(w, n);
+    const double sum = std::accumulate(w.begin(), w.end(), 0.0);
+    EXPECT_DOUBLE_EQ(std::accumulate(t.begin(), t.end(), 0.0), sum);
+    EXPECT_LE(*std::max_element(t.begin(), t.end()), sum / n + 32.0 * 32 * 32);
+  }
+  // More shards than items: the extra shards are empty.
+  EXPECT_EQ(balanced_shards({1, 2}, 3), (std::vector<int>{1, 0}));
+  EXPECT_TRUE((Shard{2, 3}.items({1, 2}).empty()));
+  EXPECT_THROW(balanced_shards({1, 0}, 2), InvalidInput);
+  EXPECT_THROW(balanced_shards({1}, 0), InvalidInput);
 }
 
 }  // namespace
