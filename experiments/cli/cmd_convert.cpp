@@ -45,6 +45,10 @@ Runner add_convert(CLI::App& app) {
     args->sources = {io->at(0)};
     *out = io->at(1);
     const VolumeFormat fmt = check_volume_output("OUT", *out, *format, *compress);
+    if (*labels == "class" && fmt == VolumeFormat::Binvox)
+      throw UsageError(
+          "--labels class: .binvox cannot hold class labels (its values are "
+          "occupancy or ids; classes: .vol, .nrrd, .vti, .raw)");
     LoadedScene ls = load_scene(*args);
     const VolumeLabels labels_kind =
         *labels == "class" ? VolumeLabels::Class : VolumeLabels::ObjectId;

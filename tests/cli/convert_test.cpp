@@ -96,6 +96,12 @@ TEST_F(ConvertCli, BadVolumesGiveOneLineAndNoOutput) {
   const RunOut u = vox("convert " + p("a.vol") + " " + p("out.xyz"));
   EXPECT_EQ(u.status, 2);  // a usage error, found before the input is read
   EXPECT_NE(u.err.find("unsupported extension .xyz"), std::string::npos) << u.err;
+  // binvox holds no classes: refused before the scene is loaded (was exit 1 after it).
+  const RunOut c = vox("convert paper:two-spheres --res 2000 --labels class " + p("c.binvox"));
+  EXPECT_EQ(c.status, 2) << c.err;
+  EXPECT_EQ(c.err.rfind("vox: error: --labels class: .binvox cannot hold class labels", 0), 0u)
+      << c.err;
+  EXPECT_FALSE(fs::exists(p("c.binvox")));
 }
 
 TEST_F(ConvertCli, ExportWritesClosedColouredMeshes) {
