@@ -43,8 +43,8 @@ def test_witnesses_recheck():
 
 
 def test_quickstart_notebook_runs_headless(tmp_path):
-    """The notebook form of the quick start, executed by Debian's jupyter-nbconvert (skipped
-    when it or the IPython kernel is not installed: it is not one of the driver's packages)."""
+    """The notebook form of the quick start, executed by Debian's jupyter-nbconvert (the
+    driver installs it; skipped when it or the IPython kernel is not installed)."""
     import shutil
     nbconvert = shutil.which("jupyter-nbconvert")
     if not nbconvert:
@@ -66,3 +66,28 @@ def test_quickstart_notebook_runs_headless(tmp_path):
     outputs = [o for c in cells if c["cell_type"] == "code" for o in c.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
     assert sum("image/png" in o.get("data", {}) for o in outputs) == 2  # the figures, inline
+
+
+def test_docs_python_md_snippets_run():
+    """Every ```python block of docs/python.md runs as written, from the checkout's root (where
+    its ../shared/meshes path points), and the short session's claims hold."""
+    import re
+    text = (SOURCE_DIR / "docs" / "python.md").read_text()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert len(blocks) >= 2
+    if "../shared/meshes" in blocks[0] and not (SHARED_MESHES / "bunny.obj").exists():
+        blocks = blocks[1:]
+    cwd = os.getcwd()
+    os.chdir(SOURCE_DIR)
+    try:
+        for code in blocks:
+            ns = {}
+            exec(compile(code, "docs/python.md", "exec"), ns)
+    finally:
+        os.chdir(cwd)
+    import libvox
+    import numpy as np
+    vis, scene = ns["vis"], ns["scene"]
+    b = scene.labels[tuple(vis["blocker"][vis["state"] == libvox.OCCLUDED_SURFACE].T)]
+    assert b.size > 0 and (b == libvox.SURFACE).all()
+    assert ns["img"].ndim == 3 and ns["img"].dtype == np.uint8
