@@ -163,6 +163,13 @@ LoadOptions SceneArgs::options() const {
 }
 
 LoadedScene load_scene(const SceneArgs& args, bool print_notes) {
+  // "paper:foo" is a misspelt built-in scene, not a mesh file without an extension.
+  for (const auto& src : args.sources)
+    if (src.rfind("paper:", 0) == 0 && !is_builtin_scene(src) && !std::filesystem::exists(src)) {
+      std::string known;
+      for (const auto& n : builtin_scene_names()) known.append(known.empty() ? "" : ", ").append(n);
+      throw UsageError(src + ": no such built-in scene (" + known + ")");
+    }
   LoadedScene ls = vox::load_scene(args.sources, args.options());
   if (print_notes)
     for (const auto& n : ls.notes()) std::fprintf(args.notes, "note: %s\n", n.c_str());

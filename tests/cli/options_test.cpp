@@ -56,6 +56,10 @@ TEST(CliOptions, UsageErrorsExitTwoNamingTheOption) {
   expect_usage_error("visible " + s + "--threads -1 --ortho 0,0,1", "--threads");
   expect_usage_error("run --shard 3/2", "--shard");
   expect_usage_error("no-such-verb", "");
+  // was "unknown mesh file extension ''", exit 1
+  expect_usage_error(
+      "check paper:two-sphere",
+      "paper:two-sphere: no such built-in scene (paper:two-spheres, paper:two-cuboids)");
 }
 
 TEST(CliOptions, NumericRangesAreStatedReadably) {
