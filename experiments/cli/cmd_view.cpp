@@ -352,7 +352,7 @@ Runner add_view(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   args->add_to(*sub, false);
   view->add_to(*sub);
-  sub->add_option("-o,--output", *out, "Output page (.html)")->required();
+  sub->add_option("-o,--output", *out, "Output page (.html or .htm)")->required();
   return [=]() {
     check_output_path("-o", *out, {".html", ".htm"});
     const std::string src = args->sources.at(0);

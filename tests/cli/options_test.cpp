@@ -141,6 +141,8 @@ TEST(CliOptions, VersionAndHelpExitZero) {
   EXPECT_NE(h.out.find("world units"), std::string::npos);  // --persp says its units
   EXPECT_NE(h.out.find("mixed-6s"), std::string::npos);
   EXPECT_NE(h.out.find("UX,UY,UZ]"), std::string::npos);  // the 6-number --ortho
+  // view writes .htm as well as .html (check_output_path's list); the help says both
+  EXPECT_NE(vox("view --help").out.find("Output page (.html or .htm)"), std::string::npos);
 }
 
 /// An OFF box [0,1]^2 x [0,t].
