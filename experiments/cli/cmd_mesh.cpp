@@ -23,24 +23,32 @@ Runner add_mesh(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto subdivide = std::make_shared<int>(0);
   auto decimate = std::make_shared<std::size_t>(0);
+  auto policy = std::make_shared<MeshPolicy>();
   sub->add_option("IN", *in, "Mesh file (.off .obj .ply .stl): closed, manifold, oriented")
       ->required();
   sub->add_option("-o,--output", *out, "Output mesh (.off, .obj, .ply)")->required();
   sub->add_option("--decimate", *decimate,
                   "Quadric decimation down to FACES faces (FACES or FACES - 1 for a closed "
                   "mesh; a mesh with fewer faces is kept); done before --subdivide")
-      ->check(CLI::Range(std::size_t{4}, kMaxRemeshFaces))
+      ->check(int_range(4, static_cast<long long>(kMaxRemeshFaces)))
       ->type_name("FACES");
   sub->add_option("--subdivide", *subdivide,
                   "Loop subdivision steps (each splits every triangle in four; 0..8)")
-      ->check(CLI::Range(0, 8))
+      ->check(int_range(0, 8))
       ->type_name("N");
+  // The flags the mesh policy's refusals name (the half-edge structure holds an open mesh; a
+  // non-manifold one is still refused, by the remesh step).
+  sub->add_flag("--allow-open", policy->allow_open,
+                "Accept an open mesh (Loop subdivides its boundary by the curve rule; the "
+                "result stays open)");
+  sub->add_flag("--allow-self-intersections", policy->allow_self_intersections,
+                "Accept a self-intersecting mesh");
   return [=]() {
     if (!mesh_format_from_extension(*in))
       throw UsageError("IN " + *in + ": not a mesh file (accepted: .off .obj .ply .stl)");
     check_output_path("--output", *out, {".off", ".obj", ".ply"});
     std::vector<std::string> notes;
-    TriangleMesh m = load_mesh(*in, MeshPolicy{}, &notes);
+    TriangleMesh m = load_mesh(*in, *policy, &notes);
     for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
     std::printf("%s: %zu vertices, %zu faces\n", in->c_str(), m.num_vertices(), m.num_faces());
     if (*decimate > 0) {

@@ -103,5 +103,34 @@ TEST(CliMesh, BrokenInputExits1NamingTheFile) {
   EXPECT_EQ(std::distance(fs::directory_iterator(t.path()), {}), 1);  // no temporary left
 }
 
+TEST(CliMesh, RangeErrorsReadAsTheOtherVerbs) {
+  TempDir t;
+  const fs::path in = t / "sphere.off";
+  write_mesh(in, icosphere(Vec3::Zero(), 1.0, 1));
+  const std::string mesh = "mesh '" + in.string() + "' -o '" + (t / "out.off").string() + "'";
+  EXPECT_EQ(vox(mesh + " --decimate 3").err, "vox: error: --decimate: 3 is not in 4..33554432\n");
+  EXPECT_EQ(vox(mesh + " --subdivide 9").err, "vox: error: --subdivide: 9 is not in 0..8\n");
+}
+
+TEST(CliMesh, TheFlagTheRefusalNamesIsAccepted) {
+  // The policy's refusal of an open mesh says "pass --allow-open": vox mesh takes it, and Loop
+  // subdivision of the open box gives 4x the faces with the same 4 boundary edges split in two.
+  TempDir t;
+  TriangleMesh open = box_mesh(Vec3::Zero(), Vec3(1, 1, 1));
+  open.F.conservativeResize(10, 3);  // one side missing: 4 boundary edges
+  const fs::path in = t / "open_box.obj", out = t / "out.off";
+  write_mesh(in, open);
+  const std::string args = "mesh '" + in.string() + "' -o '" + out.string() + "' --subdivide 1";
+  const RunResult refused = vox(args);
+  ASSERT_EQ(refused.status, 1);
+  EXPECT_NE(refused.err.find("--allow-open"), std::string::npos) << refused.err;
+  const RunResult r = vox(args + " --allow-open");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const TriangleMesh got = read_mesh(out);
+  EXPECT_EQ(got.num_faces(), 40u);
+  EXPECT_EQ(validate(got).boundary_edges, 8u);
+  EXPECT_EQ(got.F, subdivide_loop(open, 1).F);
+}
+
 }  // namespace
 }  // namespace vox
