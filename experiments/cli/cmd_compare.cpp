@@ -158,8 +158,8 @@ Runner add_render(CLI::App& app) {
               "image of compare)");
   auto* size_opt =
       sub->add_option("--size", *size,
-                      "Pixels on the long side of each image (the grid's projection; default "
-                      "512)")
+                      "Pixels on the long side of each image, within a few (the grid's "
+                      "projection, its edges snapped to voxel edges; default 512)")
           ->check(int_range(16, 8192))
           ->capture_default_str();
   size_opt->excludes(ref->pixels_option);

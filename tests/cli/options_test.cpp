@@ -143,6 +143,8 @@ TEST(CliOptions, VersionAndHelpExitZero) {
   EXPECT_NE(h.out.find("UX,UY,UZ]"), std::string::npos);  // the 6-number --ortho
   // view writes .htm as well as .html (check_output_path's list); the help says both
   EXPECT_NE(vox("view --help").out.find("Output page (.html or .htm)"), std::string::npos);
+  // render --size is not exact (513 x 280 for spot at 64^3): the help says so
+  EXPECT_NE(vox("render --help").out.find("within a few"), std::string::npos);
 }
 
 /// An OFF box [0,1]^2 x [0,t].
