@@ -62,6 +62,13 @@ struct PyReference {
   std::unique_ptr<ExactReference> ref;
 };
 
+/// The Python object of a Scene argument (pybind11 finds the registered instance), to own the
+/// views made from it; functions take `const PyScene&` so that help() and a wrong argument's
+/// TypeError name libvox.Scene.
+py::object scene_object(const PyScene& s) {
+  return py::cast(&s, py::return_value_policy::reference);
+}
+
 /// Run `f` with the GIL released and the scene locked (in that order: never wait for the lock
 /// while holding the GIL).
 template <class F>
@@ -1066,7 +1073,7 @@ extension (.vol .binvox .nrrd .vti .raw) or format=; returns the writer's notes.
   // --- surface, topology, normals ------------------------------------------------------------
   m.def(
       "surface_points",
-      [](py::object scene) { return points_view(scene.cast<const PyScene&>().ls.points(), scene); },
+      [](const PyScene& s) { return points_view(s.ls.points(), scene_object(s)); },
       py::arg("scene"),
       "Surface points (i, j, k) of the scene: N x 3 int32 view in linear order (= scene.points)");
 
@@ -1130,10 +1137,10 @@ fraction, detail, examples, histogram}]}]}.
   // --- visibility ----------------------------------------------------------------------------
   m.def(
       "visible",
-      [](py::object self, const py::object& ortho, const py::object& persp,
+      [](const PyScene& s, const py::object& ortho, const py::object& persp,
          const py::object& camera, const std::string& criterion, const std::string& rays,
          const py::object& normals, int threads, const std::optional<std::string>& reference) {
-        const PyScene& s = self.cast<const PyScene&>();
+        const py::object self = scene_object(s);  // owner of the views
         const CameraArgs cam = CameraArgs::from(ortho, persp, camera);
         const NormalsArg na = NormalsArg::from(normals, s.ls.points().size());
         if (reference) resolve_reference(s.ls, reference);

@@ -254,3 +254,24 @@ def test_unwritable_outputs_are_refused_before_work_as_the_cli(tmp_path):
         libvox.write_volume(tmp_path / "x.raw", ids, compress=True)
     assert "--compress: .raw has no compressed form" in str(e.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_scene_arguments_are_typed_and_views_keep_the_scene_alive():
+    """help() names libvox.Scene; a wrong argument is a TypeError; the arrays visible() and
+    surface_points() return are views on the scene that outlive the caller's reference."""
+    for f in (libvox.visible, libvox.surface_points, libvox.compare, libvox.render, libvox.check):
+        assert f.__doc__.splitlines()[0].startswith(f.__name__ + "(scene: libvox.Scene"), f
+    with pytest.raises(TypeError, match="libvox.Scene"):
+        libvox.visible("paper:two-spheres", ortho=(0, 0, -1))
+    scene = libvox.voxelize("paper:two-cuboids", res=16)
+    want = np.array(scene.points)
+    vis = libvox.visible(scene, ortho=(0, 0, -1))
+    pts = libvox.surface_points(scene)
+    assert np.shares_memory(vis["points"], scene.points) and np.shares_memory(pts, scene.points)
+    assert np.shares_memory(vis["object"], scene.point_objects)
+    del scene
+    import gc
+    gc.collect()
+    libvox.voxelize("paper:two-spheres", res=24)  # reuse freed memory if the scene had died
+    np.testing.assert_array_equal(vis["points"], want)
+    np.testing.assert_array_equal(pts, want)
