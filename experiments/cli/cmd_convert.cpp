@@ -88,6 +88,12 @@ Runner add_export(CLI::App& app) {
       throw UsageError(
           "--color state: needs a camera (--ortho DX,DY,DZ or --persp EX,EY,EZ[,...])");
     view->validate(false);
+    // Options this output does not use (README: notes say which options are ignored).
+    if (*ascii && lower_extension(*out) != ".ply")
+      std::printf("note: --ascii ignored: %s is always text (it applies to .ply)\n",
+                  lower_extension(*out).c_str());
+    if (*colour != "state" && (!view->ortho.empty() || !view->persp.empty()))
+      std::printf("note: the camera is ignored without --color state\n");
     LoadedScene ls = load_scene(*args);
     if (*object != 0) {
       bool found = false, contiguous = true;

@@ -104,6 +104,19 @@ TEST_F(ConvertCli, BadVolumesGiveOneLineAndNoOutput) {
   EXPECT_FALSE(fs::exists(p("c.binvox")));
 }
 
+TEST_F(ConvertCli, ExportNotesTheOptionsItIgnores) {
+  const RunOut a = vox("export paper:two-cuboids --res 8 --ascii -o " + p("m.off"));
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.out.find("note: --ascii ignored: .off is always text"), std::string::npos) << a.out;
+  const RunOut c = vox("export paper:two-cuboids --res 8 --ortho 0,0,1 -o " + p("m.ply"));
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_NE(c.out.find("note: the camera is ignored without --color state"), std::string::npos)
+      << c.out;
+  const RunOut n = vox("export paper:two-cuboids --res 8 --ascii -o " + p("n.ply"));
+  ASSERT_EQ(n.status, 0) << n.err;
+  EXPECT_EQ(n.out.find("note:"), std::string::npos) << n.out;
+}
+
 TEST_F(ConvertCli, ExportWritesClosedColouredMeshes) {
   ASSERT_EQ(vox("voxelize paper:two-spheres --res 14 -o " + p("s.vol")).status, 0);
   const RunOut r =
