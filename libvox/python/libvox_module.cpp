@@ -339,7 +339,15 @@ bool all_geometry(const LoadedScene& ls) {
 /// The estimator of `--normals TEXT` for this scene (the CLI's ViewArgs::normal_spec).
 NormalSpec normal_spec(const LoadedScene& ls, const std::string& text) {
   if (text == "auto") return NormalSpec::parse(default_normals(all_geometry(ls)));
-  return option_value("--normals", text, [&] { return NormalSpec::parse(text); });
+  NormalSpec spec = option_value("--normals", text, [&] { return NormalSpec::parse(text); });
+  // true / true:phong need the source solids: refused naming the option, as the CLI does
+  if (spec.name().rfind("true", 0) == 0)
+    for (const auto& o : ls.objects())
+      if (!ls.geometry().has_solid(o.id))
+        throw InvalidInput("--normals " + text + ": " + ls.description() +
+                           " has no mesh or primitive for object " + std::to_string(o.id) +
+                           " (a volume: use auto, tw, zh, pca or cd)");
+  return spec;
 }
 
 LoadOptions load_options(int res, double voxel_size, const std::string& components, bool allow_open,

@@ -147,6 +147,13 @@ def test_reference_mesh_of_a_volume_is_refused_as_the_cli(tmp_path, spheres):
     with pytest.raises(ValueError) as e:
         libvox.compare(scene, ortho="0,0,-1", reference="mesh")
     assert str(e.value) == cli_error("compare", vol, "--ortho", "0,0,-1", "--reference", "mesh")
+    for spec in ("true", "true:phong"):  # the normals that need the source solids too
+        with pytest.raises(ValueError) as e:
+            libvox.visible(scene, ortho="0,0,-1", normals=spec)
+        assert str(e.value) == cli_error("visible", vol, "--ortho", "0,0,-1", "--normals", spec)
+        with pytest.raises(ValueError) as e:
+            libvox.normals(scene, spec)
+        assert str(e.value) == cli_error("visible", vol, "--ortho", "0,0,-1", "--normals", spec)
 
 
 def test_help_reads_like_the_cli():
