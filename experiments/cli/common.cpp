@@ -162,6 +162,16 @@ LoadOptions SceneArgs::options() const {
   return o;
 }
 
+namespace {
+
+std::string ls_sources(const SceneArgs& args) {
+  std::string s;
+  for (const auto& src : args.sources) s.append(s.empty() ? "" : ", ").append(src);
+  return s;
+}
+
+}  // namespace
+
 LoadedScene load_scene(const SceneArgs& args, bool print_notes) {
   // "paper:foo" is a misspelt built-in scene, not a mesh file without an extension.
   for (const auto& src : args.sources)
@@ -170,7 +180,30 @@ LoadedScene load_scene(const SceneArgs& args, bool print_notes) {
       for (const auto& n : builtin_scene_names()) known.append(known.empty() ? "" : ", ").append(n);
       throw UsageError(src + ": no such built-in scene (" + known + ")");
     }
-  LoadedScene ls = vox::load_scene(args.sources, args.options());
+  LoadedScene ls = [&] {
+    try {
+      return vox::load_scene(args.sources, args.options());
+    } catch (const InvalidInput& e) {
+      // The grid fitter's refusals ("fit_grid: 92023 voxels along axis 0 (more than 65536):
+      // ...") come from --res / --voxel-size: name the option instead of the function.
+      const std::string m = e.what();
+      const std::string prefix = "fit_grid: ";
+      if (m.rfind(prefix, 0) != 0 ||
+          m.find("lower the resolution or raise the voxel size") == std::string::npos)
+        throw;  // not a size refusal (empty bounds, ...): as it is
+      std::string option;
+      if (args.voxel_size > 0) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "--voxel-size %g", args.voxel_size);
+        option = buf;
+      } else if (args.resolution > 0) {
+        option = "--res " + std::to_string(args.resolution);
+      } else {
+        throw;
+      }
+      throw UsageError(option + ": " + ls_sources(args) + ": " + m.substr(prefix.size()));
+    }
+  }();
   if (print_notes)
     for (const auto& n : ls.notes()) std::fprintf(args.notes, "note: %s\n", n.c_str());
   return ls;

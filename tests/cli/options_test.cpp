@@ -56,6 +56,9 @@ TEST(CliOptions, UsageErrorsExitTwoNamingTheOption) {
   expect_usage_error("visible " + s + "--threads -1 --ortho 0,0,1", "--threads");
   expect_usage_error("run --shard 3/2", "--shard");
   expect_usage_error("no-such-verb", "");
+  // was "fit_grid: 680002 voxels along axis 0 (more than 65536)...", exit 1
+  expect_usage_error("check paper:two-cuboids --voxel-size 1e-6",
+                     "--voxel-size 1e-06: paper:two-cuboids: ");
   // was "unknown mesh file extension ''", exit 1
   expect_usage_error(
       "check paper:two-sphere",
