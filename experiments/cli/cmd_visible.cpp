@@ -187,6 +187,7 @@ Runner add_visible(CLI::App& app) {
     if (*reference == "mesh" && args->sources.size() == 1 && is_volume_source(args->sources[0]))
       throw UsageError("--reference mesh: " + args->sources[0] +
                        " is a volume file, it has no mesh (use --reference cubes)");
+    if (*ascii && out->empty()) std::printf("note: --ascii ignored: no -o (nothing written)\n");
     LoadedScene ls = load_scene(*args);
     const ViewResult r = compute_view(ls, *view);
     print_view_summary(r);

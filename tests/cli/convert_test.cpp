@@ -104,7 +104,7 @@ TEST_F(ConvertCli, BadVolumesGiveOneLineAndNoOutput) {
   EXPECT_FALSE(fs::exists(p("c.binvox")));
 }
 
-TEST_F(ConvertCli, ExportNotesTheOptionsItIgnores) {
+TEST_F(ConvertCli, ExportAndVisibleNoteTheOptionsTheyIgnore) {
   const RunOut a = vox("export paper:two-cuboids --res 8 --ascii -o " + p("m.off"));
   ASSERT_EQ(a.status, 0) << a.err;
   EXPECT_NE(a.out.find("note: --ascii ignored: .off is always text"), std::string::npos) << a.out;
@@ -112,6 +112,9 @@ TEST_F(ConvertCli, ExportNotesTheOptionsItIgnores) {
   ASSERT_EQ(c.status, 0) << c.err;
   EXPECT_NE(c.out.find("note: the camera is ignored without --color state"), std::string::npos)
       << c.out;
+  const RunOut v = vox("visible paper:two-cuboids --res 8 --ortho 0,0,1 --ascii");
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_NE(v.out.find("note: --ascii ignored: no -o"), std::string::npos) << v.out;
   const RunOut n = vox("export paper:two-cuboids --res 8 --ascii -o " + p("n.ply"));
   ASSERT_EQ(n.status, 0) << n.err;
   EXPECT_EQ(n.out.find("note:"), std::string::npos) << n.out;
