@@ -1322,15 +1322,17 @@ nested at the dots of the CSV column names (coverage.median is cells.csv's cover
       [](const PyScene& s, const py::object& ortho, const py::object& persp,
          const py::object& camera, const std::string& criterion, const std::string& rays,
          const py::object& normals, int threads, const std::optional<std::string>& reference,
-         const std::optional<double>& pixels_per_voxel, int size, const std::string& image,
-         const std::optional<double>& splat, const std::optional<std::vector<int>>& crop,
-         double tau_image, double tau_depth, double tau_cross, double min_inside,
-         double sheet_band) {
+         const std::optional<double>& pixels_per_voxel, const std::optional<int>& size_arg,
+         const std::string& image, const std::optional<double>& splat,
+         const std::optional<std::vector<int>>& crop, double tau_image, double tau_depth,
+         double tau_cross, double min_inside, double sheet_band) {
         const CameraArgs cam = CameraArgs::from(ortho, persp, camera);
         const NormalsArg na = NormalsArg::from(normals, s.ls.points().size());
         const MetricsOptions mo =
             metrics_options(tau_image, tau_depth, tau_cross, min_inside, sheet_band);
         if (pixels_per_voxel) check_pixels_per_voxel(*pixels_per_voxel);
+        if (pixels_per_voxel && size_arg) throw InvalidInput("--pixels-per-voxel excludes --size");
+        const int size = size_arg.value_or(512);
         int_range("--size", size, 16, 8192);
         const std::string ref = resolve_reference(s.ls, reference);
         member("--image", image, {"points", "exact", "panel", "overlay"});
@@ -1426,9 +1428,9 @@ nested at the dots of the CSV column names (coverage.median is cells.csv's cover
       py::arg("scene"), py::arg("ortho") = py::none(), py::arg("persp") = py::none(), py::kw_only(),
       py::arg("camera") = py::none(), py::arg("criterion") = "halfspace", py::arg("rays") = "26",
       py::arg("normals") = "auto", py::arg("threads") = 0, py::arg("reference") = py::none(),
-      py::arg("pixels_per_voxel") = py::none(), py::arg("size") = 512, py::arg("image") = "points",
-      py::arg("splat") = py::none(), py::arg("crop") = py::none(), py::arg("tau_image") = 1.0,
-      py::arg("tau_depth") = 1.5, py::arg("tau_cross") = 1.0,
+      py::arg("pixels_per_voxel") = py::none(), py::arg("size") = py::none(),
+      py::arg("image") = "points", py::arg("splat") = py::none(), py::arg("crop") = py::none(),
+      py::arg("tau_image") = 1.0, py::arg("tau_depth") = 1.5, py::arg("tau_cross") = 1.0,
       py::arg("min_inside") = kHalfVoxelDiagonal, py::arg("sheet_band") = kHalfVoxelDiagonal,
       doc({R"(Image of the visible points (and the exact reference) as `vox render` draws it:
 an H x W x 3 uint8 array (row 0 at the top; write_png() or matplotlib's imshow).
@@ -1436,7 +1438,8 @@ an H x W x 3 uint8 array (row 0 at the top; write_png() or matplotlib's imshow).
            kCameraDoc, kReferenceDoc, R"(
   pixels_per_voxel=None  Exact pixels per voxel instead of size (1: one pixel per voxel, the
                       depth image of compare)
-  size=512            Pixels on the long side of each image (the grid's projection)
+  size=None           Pixels on the long side of each image (the grid's projection; None:
+                      512); excludes pixels_per_voxel
   image="points"      points (visible points), exact (reference image), panel (both side by
                       side, with an object legend), overlay (errors: FP red, FN blue, intrusions
                       magenta, with a legend)
