@@ -94,7 +94,7 @@ Runner add_conjecture(CLI::App& app) {
   sub->add_option("--out", a->out,
                   "Output folder (default results/<name>/, a shard: results/<name>/shard-I-of-N/)");
   add_shard_option(*sub, a->shard,
-                   "Run only the I-th of N balanced shards (shapes weighted by resolution^3)");
+                   "Run only the I-th of N balanced shards (shapes weighted by a cost model)");
   sub->add_option("--merge", a->merge,
                   "Join these shard folders into --out (default results/<name>/) instead of "
                   "running")
@@ -124,7 +124,7 @@ Runner add_conjecture(CLI::App& app) {
       GridSpec g;
       g.dims = {r + 2, r + 2, r + 2};
       sw.peak_bytes = estimate_memory(g, Storage::Dense);
-      sw.weight_rule = "resolution^3";
+      sw.weight_rule = "(resolution^3 + 8192) x a family factor (conjecture::shape_weights)";
       make_slurm_job(a->slurm, sw);
       return 0;
     }

@@ -816,10 +816,48 @@ void plot_thickness(const fs::path& dir, std::vector<std::string>& notes) {
 
 // --- run ------------------------------------------------------------------------------------
 
+namespace {
+
+/// The cost of a shape relative to a 6-dilated one of the same resolution (whose mesh
+/// reference is not used), measured on the canonical study (results/conjecture, time_s at
+/// 32^3): curved primitives pay for their mesh reference.
+double family_factor(const ShapeSpec& s) {
+  if (s.dilate6) return 1.0;
+  switch (s.family) {
+    case Family::Ball:
+    case Family::Ellipsoid:
+      return 10.0;
+    case Family::Torus:
+    case Family::Mesh:
+      return 7.0;
+    case Family::Cylinder:
+    case Family::Occluder:
+      return 4.0;
+    case Family::AaBox:
+      return 3.0;
+    case Family::Box:
+    case Family::Slab:
+    case Family::Shell:
+      return 1.5;
+    case Family::Difference:
+      return 1.0;
+    case Family::Union:
+    case Family::Polycube:
+      return 0.5;
+  }
+  return 1.0;
+}
+
+}  // namespace
+
 std::vector<double> shape_weights(const std::vector<ShapeSpec>& shapes) {
   std::vector<double> w;
   w.reserve(shapes.size());
-  for (const auto& s : shapes) w.push_back(std::pow(static_cast<double>(s.resolution), 3));
+  // (resolution^3 + a per-shape constant of 8192 voxels) x the family's factor: on the
+  // canonical study, max/min shard time 1.04 (4 shards), 1.11 (16), 1.20 (64), against 1.16,
+  // 1.23, 1.45 for resolution^3 alone (docs/cluster.md).
+  for (const auto& s : shapes)
+    w.push_back((std::pow(static_cast<double>(s.resolution), 3) + 8192) * family_factor(s));
   return w;
 }
 
@@ -830,7 +868,7 @@ StudyReport run_study(const StudyConfig& cfg, const StudyOptions& opt) {
   StudyReport rep;
   rep.notes = cfg.notes;
   const std::vector<ShapeSpec> all = shape_list(cfg);
-  // The shapes of the I-th of N balanced shards (by resolution^3: shape_weights).
+  // The shapes of the I-th of N balanced shards (a cost model: shape_weights).
   const std::vector<double> weights = shape_weights(all);
   const std::vector<std::size_t> mine = shard.items(weights);
   rep.shapes = mine.size();

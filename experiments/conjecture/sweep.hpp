@@ -73,9 +73,10 @@ StudyConfig load_study_config(const std::filesystem::path& path);
 /// The ordered shape list (families interleaved, every resolution of a shape in a row) cut
 /// at the case budget: the same list for every shard.
 std::vector<ShapeSpec> shape_list(const StudyConfig& config);
-/// The cost weight of each shape for balanced shards (harness::balanced_shards): its
-/// resolution^3 (every shape of a study has the same views). `--shard I/N` runs the I-th of N
-/// balanced shards of these weights.
+/// The cost weight of each shape for balanced shards (harness::balanced_shards): a measured
+/// cost model, (resolution^3 + 8192) x a factor of the family (curved primitives with a mesh
+/// reference cost up to 10x a 6-dilated shape; every shape of a study has the same views).
+/// `--shard I/N` runs the I-th of N balanced shards of these weights.
 std::vector<double> shape_weights(const std::vector<ShapeSpec>& shapes);
 /// The views of a shape (deterministic in the seed and the shape's id): ortho first.
 std::vector<Camera> shape_views(const StudyConfig& config, const ShapeSpec& shape);

@@ -59,6 +59,12 @@ std::string number(double v) {
   return buf;
 }
 
+std::string mib_text(std::size_t bytes) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f", static_cast<double>(bytes) / (1 << 20));
+  return buf;
+}
+
 void write_script(const fs::path& p, const std::string& text) {
   write_file_atomic(p, text);
   ::chmod(p.c_str(), 0755);
@@ -159,8 +165,7 @@ std::vector<fs::path> write_slurm_job(const fs::path& dir, const SlurmSweep& sw,
     << "#SBATCH --job-name=vox-" << sw.name << "\n"
     << "#SBATCH --array=0-" << (o.shards - 1) << "\n"
     << "#SBATCH --cpus-per-task=" << o.cpus_per_task << "\n"
-    << "# --mem: 2 x the estimated memory of the largest grid ("
-    << number(static_cast<double>(sw.peak_bytes) / (1 << 20))
+    << "# --mem: 2 x the estimated memory of the largest grid (" << mib_text(sw.peak_bytes)
     << " MiB, vox::estimate_memory) + 256 MiB, unless --mem was given\n"
     << "#SBATCH --mem=" << plan.mem << "\n"
     << "# --time: from the heaviest shard's weight, unless --time was given\n"
@@ -213,6 +218,7 @@ std::vector<fs::path> write_slurm_job(const fs::path& dir, const SlurmSweep& sw,
     << "# Submit the shards of " << sw.name << " as a job array, then their merge after them.\n"
     << "set -eu\n"
     << "cd \"$(dirname \"$0\")\"\n"
+    << "mkdir -p logs  # sbatch --output needs the folder\n"
     << "array=$(sbatch --parsable array.sbatch)\n"
     << "array=${array%%;*}\n"
     << "merge=$(sbatch --parsable --dependency=afterok:\"$array\" merge.sbatch)\n"

@@ -512,7 +512,7 @@ TEST(ConjectureSweep, CliRejectsDuplicateKeysAndBadShards) {
     const std::string err = slurp(log);
     EXPECT_NE(err.find("--shard"), std::string::npos) << err;
     EXPECT_NE(err.find(std::string("'") + bad + "'"), std::string::npos) << err;
-    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 2) << err;  // the error, the help hint
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;  // one line: the error
   }
   EXPECT_FALSE(fs::exists(d / "out"));
 }

@@ -251,7 +251,8 @@ TEST_F(HarnessRun, BadConfigFailsWithFileLineAndKey) {
       write_config("bad.yaml", "scene: paper:two-spheres\ngrid:\n  resolution: 0\n");
   const Result r = vox("run " + cfg.string() + " --out " + (m_dir / "out").string());
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(cfg.string() + ":3: grid.resolution: must be in 1..32768"), std::string::npos)
+  EXPECT_NE(r.err.find(cfg.string() + ":3: grid.resolution: must be in 1..32768"),
+            std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(m_dir / "out"));
 }
@@ -277,6 +278,29 @@ TEST_F(HarnessRun, BadShardIsAUsageErrorNamingTheValue) {
     EXPECT_NE(s.err.find(std::string("'") + bad + "'"), std::string::npos) << s.err;
   }
   EXPECT_FALSE(fs::exists(m_dir / "out"));
+}
+
+TEST_F(HarnessRun, SlurmWritesTheJobAndItsOptionsNeedIt) {
+  const std::string cfg = write_config("t.yaml", kTiny).string();
+  const fs::path job = m_dir / "job";
+  const Result r = vox("run " + cfg + " --slurm " + job.string() + " --shards 3 --mem 1G");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"array.sbatch", "merge.sbatch", "submit.sh", "README.md"})
+    EXPECT_TRUE(fs::is_regular_file(job / f)) << f;
+  const std::string a = slurp(job / "array.sbatch");
+  EXPECT_NE(a.find("#SBATCH --array=0-2\n"), std::string::npos) << a;
+  EXPECT_NE(a.find("#SBATCH --mem=1G\n"), std::string::npos) << a;
+  EXPECT_NE(a.find(" --shard \"${SLURM_ARRAY_TASK_ID}/3\""), std::string::npos) << a;
+  EXPECT_NE(a.find(fs::absolute(cfg).lexically_normal().string()), std::string::npos) << a;
+  EXPECT_FALSE(fs::exists(m_dir / "results"));  // nothing run
+  // Usage errors (exit 2): Slurm options without --slurm, --shard with it, no CONFIG.
+  for (const std::string& bad :
+       {"run " + cfg + " --submit", "run " + cfg + " --shards 4",
+        "run " + cfg + " --slurm " + job.string() + " --shard 0/2", "run --slurm " + job.string(),
+        "run " + cfg + " --slurm " + job.string() + " --shards 0"}) {
+    const Result s = vox(bad);
+    EXPECT_EQ(s.status, 2) << bad << "\n" << s.err;
+  }
 }
 
 }  // namespace
