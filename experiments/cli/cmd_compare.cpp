@@ -136,6 +136,7 @@ Runner add_compare(CLI::App& app) {
                         js.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
       if (text) std::printf("wrote %s\n", json->c_str());
     }
+    print_stats(*args, ls);  // on stderr under --json -
     return 0;
   };
 }
@@ -269,6 +270,7 @@ Runner add_render(CLI::App& app) {
     img = add_legend(img, legend);
     write_png(*out, img);
     std::printf("wrote %s (%d x %d)\n", out->c_str(), img.width, img.height);
+    print_stats(*args, ls);
     return 0;
   };
 }

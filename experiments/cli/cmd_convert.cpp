@@ -59,6 +59,7 @@ Runner add_convert(CLI::App& app) {
     for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
     std::printf("wrote %s (%s, labels %s)\n", out->c_str(), to_string(fmt).c_str(),
                 labels->c_str());
+    print_stats(*args, ls);
     return 0;
   };
 }
@@ -139,6 +140,7 @@ Runner add_export(CLI::App& app) {
     write_voxel_mesh(*out, mesh, o);
     std::printf("wrote %s: %zu vertices, %zu quads (colour %s)\n", out->c_str(),
                 mesh.vertices.size(), mesh.quads.size(), colour->c_str());
+    print_stats(*args, ls);
     return 0;
   };
 }

@@ -290,7 +290,7 @@ Runner add_check(CLI::App& app) {
       std::printf("%s\n", line.c_str());
       if (!json->empty()) std::printf("wrote %s\n", json->c_str());
     }
-    if (text) print_stats(*args, ls);
+    print_stats(*args, ls);  // on stderr under --json -
     if (*strict && require->empty() && t.have_class && t.objects > 0 && t.classes.empty())
       throw InvalidInput(ls.description() + ": " + std::to_string(t.checks - t.passed) + " of " +
                          std::to_string(t.checks) +

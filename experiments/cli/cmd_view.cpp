@@ -376,6 +376,7 @@ Runner add_view(CLI::App& app) {
       d.visibility = &r.visibility;
       d = objects_of(ls.dense(), std::move(d));
       write_page(*out, d);
+      print_stats(*args, ls);
     }
     std::printf("wrote %s (%ju bytes)\n", out->c_str(),
                 static_cast<std::uintmax_t>(fs::file_size(*out)));

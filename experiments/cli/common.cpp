@@ -213,12 +213,12 @@ void print_stats(const SceneArgs& args, const LoadedScene& ls) {
   if (!args.stats) return;
   double total = 0;
   for (const auto& s : ls.stats()) {
-    std::printf("stats: %-12s %8.3f s   peak RSS %8.1f MiB\n", s.stage.c_str(), s.seconds,
-                s.peak_rss_mib);
+    std::fprintf(args.notes, "stats: %-12s %8.3f s   peak RSS %8.1f MiB\n", s.stage.c_str(),
+                 s.seconds, s.peak_rss_mib);
     total += s.seconds;
   }
-  std::printf("stats: %-12s %8.3f s   peak RSS %8.1f MiB (%s storage)\n", "total", total,
-              peak_rss_mib(), to_string(ls.storage()));
+  std::fprintf(args.notes, "stats: %-12s %8.3f s   peak RSS %8.1f MiB (%s storage)\n", "total",
+               total, peak_rss_mib(), to_string(ls.storage()));
 }
 
 }  // namespace vox::cli

@@ -55,7 +55,7 @@ struct SceneArgs {
   std::string storage = "auto";
   bool stats = false;
   bool quiet = false;         ///< --quiet: no progress on stderr
-  std::FILE* notes = stdout;  ///< where load_scene prints the notes (stderr under --json -)
+  std::FILE* notes = stdout;  ///< notes and --stats lines go here (stderr under --json -)
   void add_to(CLI::App& app, bool many);
   LoadOptions options() const;
 };
@@ -67,7 +67,8 @@ using vox::LoadedScene;
 /// \throws vox::Error with a one-line message naming the file.
 LoadedScene load_scene(const SceneArgs& args, bool print_notes = true);
 
-/// With --stats: one line per stage (time, peak resident memory) and the total.
+/// With --stats: one line per stage (time, peak resident memory) and the total, on
+/// `args.notes` (stdout; stderr under --json -).
 void print_stats(const SceneArgs& args, const LoadedScene& ls);
 
 // Subcommands: each registers itself on the app and returns the function that runs it.

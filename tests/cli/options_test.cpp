@@ -208,6 +208,30 @@ TEST(CliOptions, NotesGoToStderrWhenStdoutHoldsTheJson) {
       << k.err;
 }
 
+TEST(CliOptions, StatsOnEverySceneVerbAndOnStderrUnderJsonDash) {
+  TempDir t;
+  // compare, render, convert, export and view took --stats and printed nothing.
+  const std::string s = "paper:two-spheres --res 12 --stats ";
+  const std::string cam = "--ortho 0,0,1 ";
+  for (const std::string& args :
+       {"voxelize " + s + "-o '" + (t / "a.vol").string() + "'", "check " + s, "visible " + s + cam,
+        "compare " + s + cam, "render " + s + cam + "-o '" + (t / "a.png").string() + "'",
+        "convert " + s + "'" + (t / "b.vol").string() + "'",
+        "export " + s + "-o '" + (t / "a.off").string() + "'",
+        "view " + s + cam + "-o '" + (t / "a.html").string() + "'"}) {
+    const RunResult r = vox(args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+    EXPECT_NE(r.out.find("stats: total"), std::string::npos) << args << "\n" << r.out;
+  }
+  for (const std::string& args : {"compare " + s + cam + "--json -", "check " + s + "--json -"}) {
+    const RunResult r = vox(args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+    EXPECT_EQ(r.out.rfind("{", 0), 0u) << args;
+    EXPECT_EQ(r.out.find("stats:"), std::string::npos) << args;
+    EXPECT_NE(r.err.find("stats: total"), std::string::npos) << args << "\n" << r.err;
+  }
+}
+
 TEST(CliOptions, AnEmptyRequireListIsAUsageError) {
   // It used to turn --strict off silently (exit 0 where --strict alone exits 1).
   expect_usage_error("check paper:two-spheres --res 16 --strict --require ''", "--require ''");
