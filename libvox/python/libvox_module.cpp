@@ -616,6 +616,37 @@ bool is_mesh_pair(const py::handle& o) {
   return is_number(py::reinterpret_borrow<py::sequence>(row)[0]);
 }
 
+/// load_scene of sources with the CLI's messages (experiments/cli/common.cpp load_scene): a
+/// misspelt built-in scene is named as one, and the grid fitter's size refusals name --res /
+/// --voxel-size and the sources instead of "fit_grid".
+LoadedScene load_sources(const std::vector<std::string>& sources, const LoadOptions& o) {
+  for (const auto& src : sources)
+    if (src.rfind("paper:", 0) == 0 && !is_builtin_scene(src) && !std::filesystem::exists(src)) {
+      std::string known;
+      for (const auto& n : builtin_scene_names()) known.append(known.empty() ? "" : ", ").append(n);
+      throw InvalidInput(src + ": no such built-in scene (" + known + ")");
+    }
+  try {
+    return load_scene(sources, o);
+  } catch (const InvalidInput& e) {
+    const std::string m = e.what();
+    const std::string prefix = "fit_grid: ";
+    if (m.rfind(prefix, 0) != 0 ||
+        m.find("lower the resolution or raise the voxel size") == std::string::npos)
+      throw;
+    std::string option;
+    if (o.voxel_size > 0)
+      option = "--voxel-size " + number_text(o.voxel_size);
+    else if (o.resolution > 0)
+      option = "--res " + std::to_string(o.resolution);
+    else
+      throw;
+    std::string list;
+    for (const auto& src : sources) list.append(list.empty() ? "" : ", ").append(src);
+    throw InvalidInput(option + ": " + list + ": " + m.substr(prefix.size()));
+  }
+}
+
 std::string path_text(const py::handle& o) {
   return py::str(py::module_::import("os").attr("fspath")(o)).cast<std::string>();
 }
@@ -877,7 +908,7 @@ N x 3 int32 view of the surface points, the order of every per-point array.)")
         if (meshes == 0) {
           std::vector<std::string> sources;
           for (const auto& it : items) sources.push_back(path_text(it));
-          LoadedScene ls = nogil([&] { return load_scene(sources, o); });
+          LoadedScene ls = nogil([&] { return load_sources(sources, o); });
           return std::make_unique<PyScene>(std::move(ls));
         }
         if (names && names->size() != items.size())

@@ -194,6 +194,9 @@ def test_threads_give_the_same_answers(spheres):
 # the module with the CLI's message: (module call, the failing `vox` command).
 SPHERES = ("paper:two-spheres", "--res", "20")
 OPTION_CASES = [
+    (dict(f="voxelize", scene="paper:two-sphere"), ("check", "paper:two-sphere")),
+    (dict(f="voxelize", scene="paper:two-cuboids", voxel_size=1e-6),
+     ("check", "paper:two-cuboids", "--voxel-size", "1e-06")),
     (dict(f="voxelize", res=-3), ("check", "paper:two-spheres", "--res", "-3")),
     (dict(f="voxelize", res=40000), ("check", "paper:two-spheres", "--res", "40000")),
     (dict(f="voxelize", voxel_size=-1), ("check", "paper:two-spheres", "--voxel-size", "-1")),
@@ -239,7 +242,8 @@ def test_option_values_are_refused_as_the_cli(tmp_path, call, command):
     f = kw.pop("f")
     with pytest.raises(ValueError) as e:
         if f == "voxelize":
-            libvox.voxelize("paper:two-spheres", **{"res": 20, **kw})
+            scene = kw.pop("scene", "paper:two-spheres")
+            libvox.voxelize(scene, **{**({} if "voxel_size" in kw else {"res": 20}), **kw})
         else:
             scene = libvox.voxelize("paper:two-spheres", res=20)
             if f == "write":
