@@ -254,9 +254,9 @@ void check_output_path(const std::string& option, const std::string& path,
 }
 
 /// The volume format of an output (the CLI's check_volume_output): format= or the extension;
-/// compress= refused for a format without a compressed form.
+/// compress= refused for a format without a compressed form, labels='class' for .binvox.
 VolumeFormat volume_output(const std::string& path, const std::optional<std::string>& format,
-                           bool compress) {
+                           bool compress, const std::string& labels) {
   std::optional<VolumeFormat> f;
   if (format) {
     member("--format", *format, {"vol", "binvox", "nrrd", "vti", "raw"});
@@ -265,6 +265,10 @@ VolumeFormat volume_output(const std::string& path, const std::optional<std::str
   }
   check_output_path("OUT", path, f ? std::vector<std::string>{} : volume_extensions());
   const VolumeFormat fmt = f ? *f : *volume_format_from_extension(path);
+  if (labels == "class" && fmt == VolumeFormat::Binvox)
+    throw InvalidInput(
+        "--labels class: .binvox cannot hold class labels (its values are occupancy or ids; "
+        "classes: .vol, .nrrd, .vti, .raw)");
   if (compress && !volume_format_compresses(fmt)) {
     std::string ok;
     for (VolumeFormat c : volume_formats())
@@ -855,7 +859,7 @@ N x 3 int32 view of the surface points, the order of every per-point array.)")
              const std::optional<std::string>& format) {
             const std::string p = path_text(path);
             member("--labels", labels, {"object-id", "class"});
-            const VolumeFormat fmt = volume_output(p, format, compress);
+            const VolumeFormat fmt = volume_output(p, format, compress, labels);
             return locked(s, [&] {
               VolumeWriteOptions o;
               o.compress = compress;
@@ -1060,7 +1064,7 @@ voxel_size, notes. Raises OSError "<file>: <defect>" for a truncated or corrupt 
          const std::optional<std::string>& format) {
         const std::string p = path_text(path);
         member("--labels", labels, {"object-id", "class"});
-        const VolumeFormat fmt = volume_output(p, format, compress);
+        const VolumeFormat fmt = volume_output(p, format, compress, labels);
         auto a = py::array_t<std::uint16_t, py::array::f_style | py::array::forcecast>::ensure(ids);
         if (!a || a.ndim() != 3)
           throw InvalidInput("ids: expected a 3-d integer array indexed [i, j, k]");

@@ -229,6 +229,8 @@ OPTION_CASES = [
     (dict(f="write", path="{tmp}/x"), ("convert", *SPHERES, "{tmp}/x")),
     (dict(f="write", path="{tmp}/x.binvox", compress=True),
      ("convert", *SPHERES, "{tmp}/x.binvox", "--compress")),
+    (dict(f="write", path="{tmp}/x.binvox", labels="class"),
+     ("convert", *SPHERES, "{tmp}/x.binvox", "--labels", "class")),
     (dict(f="write", path="{tmp}/x.vol", labels="ids"),
      ("convert", *SPHERES, "{tmp}/x.vol", "--labels", "ids")),
     (dict(f="write", path="{tmp}/x.vol", format="xyz"),
