@@ -26,8 +26,9 @@ Runner add_merge(CLI::App& app) {
   return [=]() {
     namespace fs = std::filesystem;
     std::vector<fs::path> d(dirs->begin(), dirs->end());
-    // A refused merge (a missing shard, two configs, a cell twice) leaves no OUT behind: the
-    // folders this call creates are removed again while they are empty.
+    // A refused merge (a missing shard, two configs, a cell twice) leaves no OUT behind: an OUT
+    // this call creates is removed again with what the merge put in it (images are copied
+    // before every check is done). An OUT that was there before is left as it is.
     std::vector<fs::path> created;
     for (fs::path p = fs::absolute(*out).lexically_normal(); !p.empty() && !fs::exists(p);
          p = p.parent_path())
@@ -37,8 +38,7 @@ Runner add_merge(CLI::App& app) {
       harness::merge_shards(*out, d, !*no_plots);
     } catch (...) {
       std::error_code ec;
-      for (const auto& p : created)
-        if (fs::is_empty(p, ec) && !ec) fs::remove(p, ec);
+      if (!created.empty()) fs::remove_all(created.back(), ec);  // the outermost one created
       throw;
     }
     std::printf("merged %zu shard folders -> %s\n", d.size(), out->c_str());

@@ -117,6 +117,19 @@ TEST(CliOptions, ARefusedMergeLeavesNoOutputFolder) {
   EXPECT_EQ(vox("merge '" + (t / "kept").string() + "' '" + (t / "no-shard").string() + "'").status,
             1);
   EXPECT_TRUE(fs::is_directory(t / "kept"));
+  // A shard given twice: the merge has made OUT/images/ before it finds the duplicate cell.
+  const fs::path cfg = t / "b.yaml", shard = t / "shard";
+  test::write_bytes(cfg,
+                    "name: b\nscene: paper:two-cuboids\ngrid: {resolution: 8}\n"
+                    "cameras: [{ortho: [0, 0, -1]}]\n");
+  ASSERT_EQ(
+      vox("run '" + cfg.string() + "' --out '" + shard.string() + "' --no-plots --quiet").status,
+      0);
+  const RunResult d = vox("merge '" + (t / "m2").string() + "' '" + shard.string() + "' '" +
+                          shard.string() + "' --no-plots");
+  EXPECT_EQ(d.status, 1) << d.err;
+  EXPECT_NE(d.err.find("appears in two shards"), std::string::npos) << d.err;
+  EXPECT_FALSE(fs::exists(t / "m2"));
 }
 
 TEST(CliOptions, MeshReferenceOfAVolumeRefusedBeforeWork) {
