@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,8 @@ namespace fs = std::filesystem;
 
 void write_witness_view(const fs::path& dir, const fs::path& out);         // cmd_view.cpp
 void prepare_out_folder(const std::string& option, const fs::path& path);  // cmd_run.cpp
+void merge_into(const std::string& option, const fs::path& out,
+                const std::function<void()>& merge);  // cmd_run.cpp
 
 namespace {
 
@@ -100,12 +103,15 @@ Runner add_conjecture(CLI::App& app) {
                   "running")
       ->expected(1, -1);
   sub->add_flag("--force", a->force, "Recompute shapes that are already finished");
-  sub->add_flag("--quiet", a->quiet, "No progress line");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress line");
   add_slurm_options(*sub, a->slurm);
   return [=]() {
     check_slurm_args(*sub, a->slurm);
     if (!a->slurm.dir.empty() && !a->merge.empty())
       throw UsageError("--slurm " + a->slurm.dir + ": not with --merge");
+    for (const auto& m : a->merge)
+      if (!m.empty() && m[0] == '-')
+        throw UsageError("--merge " + m + ": a shard folder, not an option (put --merge last)");
     const fs::path path = find_config(a->config);
     const conjecture::StudyConfig cfg = conjecture::load_study_config(path);
     for (const auto& n : cfg.notes) std::printf("note: %s\n", n.c_str());
@@ -131,9 +137,11 @@ Runner add_conjecture(CLI::App& app) {
     if (!a->merge.empty()) {
       const fs::path out = a->out.empty() ? fs::path("results") / cfg.name : fs::path(a->out);
       std::vector<fs::path> dirs(a->merge.begin(), a->merge.end());
-      prepare_out_folder("--out", out);
-      conjecture::merge_study(
-          cfg, out, dirs, [cfg](const conjecture::WitnessFiles& w) { write_witness_rays(w, cfg); });
+      merge_into("--out", out, [&] {
+        conjecture::merge_study(cfg, out, dirs, [cfg](const conjecture::WitnessFiles& w) {
+          write_witness_rays(w, cfg);
+        });
+      });
       std::printf("merged %zu shard folders -> %s\n", dirs.size(), out.string().c_str());
       return 0;
     }

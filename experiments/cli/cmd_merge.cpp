@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,7 +14,8 @@
 
 namespace vox::cli {
 
-void prepare_out_folder(const std::string& option, const std::filesystem::path& path);  // cmd_run
+void merge_into(const std::string& option, const std::filesystem::path& out,
+                const std::function<void()>& merge);  // cmd_run.cpp
 
 Runner add_merge(CLI::App& app) {
   auto* sub = app.add_subcommand("merge", "Join shard folders of `vox run --shard` into OUT");
@@ -26,21 +28,7 @@ Runner add_merge(CLI::App& app) {
   return [=]() {
     namespace fs = std::filesystem;
     std::vector<fs::path> d(dirs->begin(), dirs->end());
-    // A refused merge (a missing shard, two configs, a cell twice) leaves no OUT behind: an OUT
-    // this call creates is removed again with what the merge put in it (images are copied
-    // before every check is done). An OUT that was there before is left as it is.
-    std::vector<fs::path> created;
-    for (fs::path p = fs::absolute(*out).lexically_normal(); !p.empty() && !fs::exists(p);
-         p = p.parent_path())
-      created.push_back(p);
-    prepare_out_folder("OUT", *out);
-    try {
-      harness::merge_shards(*out, d, !*no_plots);
-    } catch (...) {
-      std::error_code ec;
-      if (!created.empty()) fs::remove_all(created.back(), ec);  // the outermost one created
-      throw;
-    }
+    merge_into("OUT", *out, [&] { harness::merge_shards(*out, d, !*no_plots); });
     std::printf("merged %zu shard folders -> %s\n", d.size(), out->c_str());
     return 0;
   };

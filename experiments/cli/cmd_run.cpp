@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +44,27 @@ void prepare_out_folder(const std::string& option, const std::filesystem::path& 
     throw UsageError(option + " " + path.string() + ": folder is not writable");
 }
 
+/// Run `merge` into the output folder `out` of `option`: a refused merge (a missing shard, two
+/// configs, an item twice) leaves no OUT behind — the folders this call creates are removed
+/// again with what the merge put in them; an OUT that was there before is left as it is.
+/// Shared by `vox merge` and `vox conjecture --merge`.
+void merge_into(const std::string& option, const std::filesystem::path& out,
+                const std::function<void()>& merge) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> created;
+  for (fs::path p = fs::absolute(out).lexically_normal(); !p.empty() && !fs::exists(p);
+       p = p.parent_path())
+    created.push_back(p);
+  prepare_out_folder(option, out);
+  try {
+    merge();
+  } catch (...) {
+    std::error_code ec;
+    if (!created.empty()) fs::remove_all(created.back(), ec);  // the outermost one created
+    throw;
+  }
+}
+
 Runner add_run(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "run",
@@ -58,7 +80,7 @@ Runner add_run(CLI::App& app) {
                    "Run only the I-th of N balanced shards (cells weighted by resolution^3)");
   sub->add_flag("--force", a->force, "Recompute cells that are already finished");
   sub->add_flag("--no-plots", a->no_plots, "Do not run experiments/plot.py");
-  sub->add_flag("--quiet", a->quiet, "No progress lines");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress lines");
   add_slurm_options(*sub, a->slurm);
   return [=]() {
     check_slurm_args(*sub, a->slurm);

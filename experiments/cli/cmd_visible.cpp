@@ -62,7 +62,15 @@ void ViewArgs::validate(bool need_camera) const {
   if (!ortho.empty())
     check_option("--ortho", ortho, [&] { parse_camera_option("--ortho", ortho); });
   if (!persp.empty())
-    check_option("--persp", persp, [&] { parse_camera_option("--persp", persp); });
+    check_option("--persp", persp, [&] {
+      // A short --persp looks at the grid centre, unknown before loading: the text is valid
+      // when it parses with one of two distinct look-ats (an eye can equal only one of them).
+      try {
+        parse_camera_option("--persp", persp, Vec3(0, 0, 0));
+      } catch (const InvalidInput&) {
+        parse_camera_option("--persp", persp, Vec3(1, 0, 0));
+      }
+    });
   check_option("--criterion", criterion, [&] { Criterion::parse(criterion); });
   check_option("--rays", rays, [&] { parse_ray_options(rays); });
   if (normals != "auto") check_option("--normals", normals, [&] { NormalSpec::parse(normals); });

@@ -188,8 +188,6 @@ void merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, bool p
         throw InvalidInput("merge: cell " + r[ci] + " appears in two shards");
       if (shard) from[i] = {*shard, d};
     }
-    copy_subfolder(d, out, "ray_pairs");  // config key ray_pairs: the pair cells' files
-    copy_subfolder(d, out, "images");
   }
   check_complete(
       cells, [&](std::size_t i) { return rows.count(i) > 0; }, "cells",
@@ -216,6 +214,11 @@ void merge_shards(const fs::path& out, const std::vector<fs::path>& dirs, bool p
   }
   for (auto& [i, r] : rows) merged.rows.push_back(r);
   fs::create_directories(out);
+  // Files only now that every check passed: a refused merge copies nothing into OUT.
+  for (const auto& d : dirs) {
+    copy_subfolder(d, out, "ray_pairs");  // config key ray_pairs: the pair cells' files
+    copy_subfolder(d, out, "images");
+  }
   write_file_atomic(out / "cells.csv", to_csv(merged));
   write_meta(out, sweep_meta(cfg, cells, {}));
   std::vector<std::string> notes;

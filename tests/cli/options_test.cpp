@@ -130,6 +130,32 @@ TEST(CliOptions, ARefusedMergeLeavesNoOutputFolder) {
   EXPECT_EQ(d.status, 1) << d.err;
   EXPECT_NE(d.err.find("appears in two shards"), std::string::npos) << d.err;
   EXPECT_FALSE(fs::exists(t / "m2"));
+  // An OUT that existed keeps nothing of a refused merge (images are copied after the checks).
+  fs::create_directories(t / "m3");
+  EXPECT_EQ(vox("merge '" + (t / "m3").string() + "' '" + shard.string() + "' '" + shard.string() +
+                "' --no-plots")
+                .status,
+            1);
+  EXPECT_TRUE(fs::is_empty(t / "m3"));
+  // -q is the short --quiet of run, as of every scene verb.
+  EXPECT_EQ(vox("run '" + cfg.string() + "' --out '" + shard.string() + "' --no-plots -q").status,
+            0);
+}
+
+TEST(CliOptions, ARefusedConjectureMergeLeavesNoOutputFolder) {
+  TempDir t;
+  const std::string study =
+      std::string(VOX_SOURCE_DIR) + "/experiments/configs/conjecture/canonical.yaml";
+  const fs::path out = t / "cj" / "merged";
+  RunResult r = vox("conjecture '" + study + "' --merge '" + (t / "nothere").string() +
+                    "' --out '" + out.string() + "'");
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_FALSE(fs::exists(t / "cj"));
+  // `--merge --out X` (no folder before the option): --out is not taken as a shard folder.
+  r = vox("conjecture '" + study + "' --merge --out '" + out.string() + "'");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--merge --out: a shard folder, not an option"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(t / "cj"));
 }
 
 TEST(CliOptions, MeshReferenceOfAVolumeRefusedBeforeWork) {
@@ -197,6 +223,9 @@ TEST(CliOptions, PerspectiveEyeInsideTheGridIsNoted) {
   const RunResult in = vox("visible paper:two-spheres --res 16 --persp 0.11,0.13,0.07");
   ASSERT_EQ(in.status, 0) << in.err;
   EXPECT_NE(in.out.find("note: the --persp eye"), std::string::npos) << in.out;
+  // An eye at the origin is valid (checked before loading against two look-ats, then looking
+  // at the grid centre).
+  EXPECT_EQ(vox("visible paper:two-spheres --res 16 --persp 0,0,0").status, 0);
   const RunResult out = vox("visible paper:two-spheres --res 16 --persp 0.5,0.5,3");
   ASSERT_EQ(out.status, 0) << out.err;
   EXPECT_EQ(out.out.find("note: the --persp eye"), std::string::npos) << out.out;

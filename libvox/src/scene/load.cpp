@@ -336,7 +336,8 @@ void check_memory(const GridSpec& spec, Storage storage, const LoadOptions& o) {
     throw InvalidInput("grid " + dims_str(spec) + " (" + std::to_string(spec.size()) +
                        " voxels) needs about " + gib(need) + " of memory (" + to_string(storage) +
                        " storage), more than the " + gib(limit) +
-                       " available: lower the resolution (--res)");
+                       " available: lower the resolution (--res) or raise the voxel size "
+                       "(--voxel-size)");
 }
 
 /// Share of surface points on a wall one voxel thick (both 6-neighbours along some axis empty):
