@@ -25,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test::line_count;
 using test::RunResult;
 using test::TempDir;
 using test::write_bytes;
@@ -32,17 +33,11 @@ using test::write_bytes;
 /// Run the vox program with arguments (shell-quoted by the caller), capturing both streams.
 RunResult vox(const std::string& args) {
   static const TempDir scratch("vox_cli_test");
-  return test::run_shell(std::string(VOX_CLI) + " " + args, scratch.path());
+  return test::run_vox(args, scratch.path());
 }
 
 std::size_t file_count(const fs::path& dir) {
   return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), {}));
-}
-
-int line_count(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
 }
 
 /// One error line naming `what`, non-zero exit, no output written.
@@ -204,7 +199,7 @@ TEST(CliCheck, ReportsEveryCheckAsJson) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j.at("scene").is_string());
   ASSERT_EQ(j.at("objects").size(), 2u);  // the two cuboids
-  std::string names;  // "name name ..."
+  std::string names;                      // "name name ..."
   for (const auto& c : j["objects"][0].at("checks")) {
     names += c.at("name").get<std::string>() + " ";
     EXPECT_TRUE(c.at("pass").is_boolean());

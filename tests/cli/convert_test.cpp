@@ -35,9 +35,7 @@ class ConvertCli : public ::testing::Test {
     fs::create_directories(dir);
   }
   void TearDown() override { fs::remove_all(dir); }
-  RunOut vox(const std::string& args) {
-    return test::run_shell(std::string(VOX_CLI) + " " + args, dir);
-  }
+  RunOut vox(const std::string& args) { return test::run_vox(args, dir); }
   std::string p(const std::string& name) const { return (dir / name).string(); }
   fs::path dir;
 };

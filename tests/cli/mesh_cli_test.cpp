@@ -17,18 +17,13 @@ namespace vox {
 namespace {
 
 namespace fs = std::filesystem;
+using test::line_count;
 using test::RunResult;
 using test::TempDir;
 
 RunResult vox(const std::string& args) {
   static const TempDir scratch("vox_mesh_cli_test");
-  return test::run_shell(std::string(VOX_CLI) + " " + args, scratch.path());
-}
-
-int line_count(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
+  return test::run_vox(args, scratch.path());
 }
 
 TEST(CliMesh, DecimateThenSubdivideMatchesTheLibrary) {

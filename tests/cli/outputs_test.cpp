@@ -28,11 +28,9 @@ using test::RunResult;
 using test::slurp;
 using test::TempDir;
 
-/// Run the vox program with arguments (shell-quoted by the caller); stdout and stderr are
-/// captured in a scratch folder of their own, so output folders hold only what vox wrote.
 RunResult vox(const std::string& args) {
   static const TempDir scratch("vox_outputs_test");
-  return test::run_shell(std::string(VOX_CLI) + " " + args, scratch.path());
+  return test::run_vox(args, scratch.path());
 }
 
 /// `p` in single quotes (appends: GCC 12 warns falsely (-Wrestrict) on "literal" + string).

@@ -32,9 +32,7 @@ class MeshFamily : public ::testing::Test {
     write_mesh(m_dir / "ico.off", icosphere(Vec3::Zero(), 1.0, 1));  // 80 faces
   }
   void TearDown() override { fs::remove_all(m_dir); }
-  test::RunResult vox(const std::string& args) {
-    return test::run_shell(std::string(VOX_CLI) + " " + args, m_dir);
-  }
+  test::RunResult vox(const std::string& args) { return test::run_vox(args, m_dir); }
   Config parse(const std::string& text) { return parse_config(text, "family.yaml", m_dir); }
   fs::path m_dir;
 };

@@ -17,9 +17,12 @@
 
 #include "runner.hpp"
 #include "support/process.hpp"
+#include "support/tables.hpp"
 
 namespace vox::harness {
 namespace {
+
+using test::without_time;
 
 namespace fs = std::filesystem;
 
@@ -34,22 +37,6 @@ class ResultsDrift : public ::testing::Test {
   }
   test::TempDir m_dir{"vox_drift"};
 };
-
-/// The table without the columns whose name starts with `time`.
-Table without_time(const fs::path& csv) {
-  const Table t = read_csv(csv);
-  Table u;
-  std::vector<std::size_t> keep;
-  for (std::size_t i = 0; i < t.header.size(); ++i)
-    if (t.header[i].rfind("time", 0) != 0) keep.push_back(i);
-  for (auto i : keep) u.header.push_back(t.header[i]);
-  for (const auto& r : t.rows) {
-    std::vector<std::string> v;
-    for (auto i : keep) v.push_back(r[i]);
-    u.rows.push_back(v);
-  }
-  return u;
-}
 
 void expect_same(const fs::path& fresh, const fs::path& committed) {
   ASSERT_TRUE(fs::is_regular_file(committed)) << committed;

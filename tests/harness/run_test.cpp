@@ -38,9 +38,7 @@ class HarnessRun : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(m_dir); }
 
-  Result vox(const std::string& args) {
-    return test::run_shell(std::string(VOX_CLI) + " " + args, m_dir);
-  }
+  Result vox(const std::string& args) { return test::run_vox(args, m_dir); }
   fs::path write_config(const std::string& name, const std::string& text) {
     const fs::path p = m_dir / name;
     write_bytes(p, text);

@@ -78,6 +78,22 @@ inline Spawned spawn(const std::vector<std::string>& argv, const std::filesystem
   return s;
 }
 
+#ifdef VOX_CLI
+/// Run the `vox` program (VOX_CLI, set for every test target) with `args`, shell-quoted by the
+/// caller; stdout and stderr are captured in `scratch`, so output folders hold only what vox
+/// wrote.
+inline RunResult run_vox(const std::string& args, const std::filesystem::path& scratch) {
+  return run_shell(std::string(VOX_CLI) + " " + args, scratch);
+}
+#endif
+
+/// The number of lines of `s` (its newlines).
+inline int line_count(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
 /// Wait for a spawned program; returns the raw wait status (WIFSIGNALED, WTERMSIG, ...).
 inline int wait_raw(pid_t pid) {
   int st = 0;
