@@ -9,7 +9,7 @@ list(APPEND VOX_FUZZ_LIB_SOURCES
   ${src}/camera/camera.cpp ${src}/ray/discrete_ray.cpp ${src}/visibility/visibility.cpp
   ${src}/mesh/primitive.cpp ${src}/mesh/mesh.cpp ${src}/mesh/mesh_io.cpp ${src}/mesh/off.cpp
   ${src}/mesh/obj.cpp ${src}/mesh/ply.cpp ${src}/mesh/stl.cpp ${src}/normals/normals.cpp
-  ${src}/normals/true_normals.cpp
+  ${src}/normals/true_normals.cpp ${src}/mesh/openmesh_tools.cpp ${src}/mesh/validate.cpp
   ${PROJECT_SOURCE_DIR}/experiments/harness/config.cpp
   ${PROJECT_SOURCE_DIR}/experiments/harness/yaml_util.cpp
   ${PROJECT_BINARY_DIR}/experiments/harness/embedded_configs.cpp)
@@ -19,7 +19,8 @@ target_include_directories(vox_fuzz_lib
   PRIVATE ${src} ${PROJECT_BINARY_DIR}/experiments/harness)
 target_compile_definitions(vox_fuzz_lib PUBLIC _USE_MATH_DEFINES PRIVATE CGAL_DISABLE_ROUNDING_MATH_CHECK)
 target_link_libraries(vox_fuzz_lib PUBLIC Eigen3::Eigen TBB::tbb yaml-cpp ZLIB::ZLIB
-  PRIVATE CGAL::CGAL PNG::PNG nlohmann_json::nlohmann_json)
+  PRIVATE CGAL::CGAL PNG::PNG nlohmann_json::nlohmann_json
+  OpenMeshCore OpenMeshTools)  # true:phong normals (true_normals.cpp)
 
 add_custom_target(vox_fuzz_targets)
 foreach(t vol binvox nrrd vti raw points_ply config mesh)

@@ -960,4 +960,23 @@ Config load_config(const std::string& name_or_path, const ParseOptions& options)
   throw IoError(name_or_path + ": no such config file or name (built-in names: " + known + ")");
 }
 
+// --- ray pairs (config key ray_pairs: which cells are pair cells) ------------------------------
+
+bool is_free_axis(const std::string& a) {
+  return a == "reference" || a == "tau_image_px" || a == "tau_depth_voxels";
+}
+
+bool is_pair_value(const Config& cfg, const std::string& axis, const std::string& value) {
+  if (axis == "rays") return value == cfg.ray_pairs.first;
+  if (!is_free_axis(axis)) return true;
+  const Axis* a = cfg.axis(axis);
+  return !a || a->values.empty() || value == a->values.front();
+}
+
+bool is_ray_pair_cell(const Config& cfg, const Cell& cell) {
+  if (!cfg.ray_pairs.enabled) return false;
+  return std::all_of(cell.params.begin(), cell.params.end(),
+                     [&](const auto& p) { return is_pair_value(cfg, p.first, p.second); });
+}
+
 }  // namespace vox::harness

@@ -24,8 +24,8 @@ struct SolidSpec {
   std::string name;
   std::filesystem::path path;  ///< Mesh: resolved file
   Vec3 scale = Vec3::Ones();   ///< Mesh only
-  int decimate = 0;   ///< Mesh only: quadric decimation to this many faces first (0: none)
-  int subdivide = 0;  ///< Mesh only: Loop subdivision steps after decimation (0: none)
+  int decimate = 0;            ///< Mesh only: quadric decimation to this many faces first (0: none)
+  int subdivide = 0;           ///< Mesh only: Loop subdivision steps after decimation (0: none)
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Vec3 translate = Vec3::Zero();
   Vec3 centre = Vec3::Zero();  ///< primitives
@@ -164,5 +164,14 @@ std::uint64_t fnv1a64(const std::string& text);
 /// FNV-1a 64 of a file's bytes. \throws IoError when it cannot be read.
 std::uint64_t fnv1a64_file(const std::filesystem::path& path);
 std::string hex64(std::uint64_t v);
+
+// Config key ray_pairs: which cells are pair cells (here, not in ray_pairs.cpp, because the
+// resume key of a cell depends on it and the config library stands alone, e.g. for the fuzzer).
+/// Axes that change neither the discrete decisions nor the exact flags.
+bool is_free_axis(const std::string& axis);
+/// Value of axis `axis` in the cell the pair is computed in (the first value of the free axes).
+bool is_pair_value(const Config& cfg, const std::string& axis, const std::string& value);
+/// ray_pairs is on and `cell` is its pair's pair cell.
+bool is_ray_pair_cell(const Config& cfg, const Cell& cell);
 
 }  // namespace vox::harness

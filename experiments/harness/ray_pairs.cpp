@@ -20,19 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Axes that change neither the discrete decisions nor the exact flags.
-bool is_free_axis(const std::string& a) {
-  return a == "reference" || a == "tau_image_px" || a == "tau_depth_voxels";
-}
-
-/// Value of axis `a` in the cell the pair is computed in (the first value of the free axes).
-bool is_pair_value(const Config& cfg, const std::string& axis, const std::string& value) {
-  if (axis == "rays") return value == cfg.ray_pairs.first;
-  if (!is_free_axis(axis)) return true;
-  const Axis* a = cfg.axis(axis);
-  return !a || a->values.empty() || value == a->values.front();
-}
-
 constexpr Rgb kFirstShows{230, 0, 230};     // magenta: A shows, B stopped by another object
 constexpr Rgb kFirstShowsOwn{255, 150, 0};  // orange: A shows, B stopped by the point's object
 constexpr Rgb kSecondShows{0, 190, 230};    // cyan: B shows, A hides
@@ -85,12 +72,6 @@ std::string camera_name(const Config& cfg, const std::string& label) {
 }
 
 }  // namespace
-
-bool is_ray_pair_cell(const Config& cfg, const Cell& cell) {
-  if (!cfg.ray_pairs.enabled) return false;
-  return std::all_of(cell.params.begin(), cell.params.end(),
-                     [&](const auto& p) { return is_pair_value(cfg, p.first, p.second); });
-}
 
 void write_ray_pair_cell(const Config& cfg, const Cell& cell, const RayPairCell& in,
                          const ExactFlags& exact, const fs::path& out) {

@@ -54,8 +54,7 @@ struct RayPairCell {
 /// nullptr when the scene has no such reference (a volume has no meshes).
 using ExactFlags = std::function<const std::vector<std::uint8_t>*(const std::string& reference)>;
 
-/// ray_pairs is on and `cell` is its pair's pair cell.
-bool is_ray_pair_cell(const Config& cfg, const Cell& cell);
+// is_ray_pair_cell (which cells are pair cells) is in config.hpp.
 
 /// For a pair cell: decide the points with the second model and write the pair's files.
 void write_ray_pair_cell(const Config& cfg, const Cell& cell, const RayPairCell& in,
