@@ -85,24 +85,11 @@ Camera ViewArgs::camera(const GridSpec& spec) const {
 }
 
 NormalSpec ViewArgs::normal_spec(const LoadedScene& ls) const {
-  auto has_geometry = [&](const auto& o) {
-    return o.id < ls.geometry().solid_of.size() && ls.geometry().solid_of[o.id] >= 0;
-  };
-  if (normals != "auto") {
-    NormalSpec spec = NormalSpec::parse(normals);
-    // true / true:phong need the source solids: a volume has none (a usage error, before the
-    // normals are computed, like --reference mesh).
-    if (spec.name().rfind("true", 0) == 0)
-      for (const auto& o : ls.objects())
-        if (!has_geometry(o))
-          throw UsageError("--normals " + normals + ": " + ls.description() +
-                           " has no mesh or primitive for object " + std::to_string(o.id) +
-                           " (a volume: use auto, tw, zh, pca or cd)");
-    return spec;
-  }
-  bool all_geometry = !ls.objects().empty();
-  for (const auto& o : ls.objects()) all_geometry = all_geometry && has_geometry(o);
-  return NormalSpec::parse(default_normals(all_geometry));
+  // A volume has no solids for true / true:phong: a usage error before the normals, like
+  // --reference mesh.
+  NormalSpec spec;
+  check_option("--normals", normals, [&] { spec = ls.normal_spec(normals); });
+  return spec;
 }
 
 ViewResult compute_view(const LoadedScene& ls, const ViewArgs& v) {

@@ -333,25 +333,9 @@ struct NormalsArg {
   }
 };
 
-/// True when every object has its source solid (the CLI's rule for --normals auto).
-bool all_geometry(const LoadedScene& ls) {
-  bool all = !ls.objects().empty();
-  for (const auto& o : ls.objects()) all = all && ls.geometry().has_solid(o.id);
-  return all;
-}
-
 /// The estimator of `--normals TEXT` for this scene (the CLI's ViewArgs::normal_spec).
 NormalSpec normal_spec(const LoadedScene& ls, const std::string& text) {
-  if (text == "auto") return NormalSpec::parse(default_normals(all_geometry(ls)));
-  NormalSpec spec = option_value("--normals", text, [&] { return NormalSpec::parse(text); });
-  // true / true:phong need the source solids: refused naming the option, as the CLI does
-  if (spec.name().rfind("true", 0) == 0)
-    for (const auto& o : ls.objects())
-      if (!ls.geometry().has_solid(o.id))
-        throw InvalidInput("--normals " + text + ": " + ls.description() +
-                           " has no mesh or primitive for object " + std::to_string(o.id) +
-                           " (a volume: use auto, tw, zh, pca or cd)");
-  return spec;
+  return option_value("--normals", text, [&] { return ls.normal_spec(text); });
 }
 
 LoadOptions load_options(int res, double voxel_size, const std::string& components, bool allow_open,
@@ -498,7 +482,7 @@ struct ReferenceResult {
 /// gives mesh, or cubes for a scene without source solids (a volume); mesh of a volume is
 /// refused with the CLI's message.
 std::string resolve_reference(const LoadedScene& ls, const std::optional<std::string>& given) {
-  if (!given) return all_geometry(ls) ? "mesh" : "cubes";
+  if (!given) return ls.has_geometry() ? "mesh" : "cubes";
   member("--reference", *given, {"mesh", "cubes"});
   if (*given == "mesh" && is_volume_source(ls.description()))
     throw InvalidInput("--reference mesh: " + ls.description() +
@@ -792,12 +776,7 @@ N x 3 int32 view of the surface points, the order of every per-point array.)")
           "inside_count", [](const PyScene& s) { return s.ls.inside_count(); },
           "Inside voxels of all objects")
       .def_property_readonly(
-          "has_geometry",
-          [](const PyScene& s) {
-            for (const auto& o : s.ls.objects())
-              if (!s.ls.geometry().has_solid(o.id)) return false;
-            return !s.ls.objects().empty();
-          },
+          "has_geometry", [](const PyScene& s) { return s.ls.has_geometry(); },
           "True when every object has a continuous solid (normals='true', reference='mesh')")
       .def_property_readonly(
           "points",

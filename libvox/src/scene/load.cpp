@@ -4,6 +4,9 @@
 // dense form, the visibility structure and the stage statistics on demand.
 #include "vox/scene/load.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <type_traits>
@@ -228,6 +232,22 @@ std::size_t LoadedScene::inside_count() const {
 const SceneGeometry& LoadedScene::geometry() const {
   return m_impl->geometry;
 }
+NormalSpec LoadedScene::normal_spec(const std::string& text) const {
+  if (text == "auto") return NormalSpec::parse(default_normals(has_geometry()));
+  NormalSpec spec = NormalSpec::parse(text);
+  if (spec.name().rfind("true", 0) == 0)
+    for (const auto& o : m_impl->objects)
+      if (!m_impl->geometry.has_solid(o.id))
+        throw InvalidInput(m_impl->description + " has no mesh or primitive for object " +
+                           std::to_string(o.id) + " (a volume: use auto, tw, zh, pca or cd)");
+  return spec;
+}
+bool LoadedScene::has_geometry() const {
+  const auto& objects = m_impl->objects;
+  return !objects.empty() && std::all_of(objects.begin(), objects.end(), [&](const ObjectInfo& o) {
+    return m_impl->geometry.has_solid(o.id);
+  });
+}
 const VoxelizeReport& LoadedScene::report() const {
   return m_impl->report;
 }
@@ -347,17 +367,24 @@ template <class LabelAt>
 void note_thin_walls(LoadedScene::Impl& s, const LabelAt& label_at) {
   const std::size_t n = s.points.size();
   if (n == 0) return;
-  std::size_t thin = 0;
-  for (const Coord c : s.points.points)
-    for (int a = 0; a < 3; ++a) {
-      Coord lo = c, hi = c;
-      (a == 0 ? lo.i : a == 1 ? lo.j : lo.k) -= 1;
-      (a == 0 ? hi.i : a == 1 ? hi.j : hi.k) += 1;
-      if (label_at(lo) == Label::Empty && label_at(hi) == Label::Empty) {
-        ++thin;
-        break;
-      }
-    }
+  const auto& pts = s.points.points;
+  // Six label reads per point: parallel, as the other per-point passes of loading.
+  const std::size_t thin = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 4096), std::size_t{0},
+      [&](const tbb::blocked_range<std::size_t>& r, std::size_t acc) {
+        for (std::size_t p = r.begin(); p != r.end(); ++p) {
+          const Coord c = pts[p];
+          const bool on_wall = (label_at({c.i - 1, c.j, c.k}) == Label::Empty &&
+                                label_at({c.i + 1, c.j, c.k}) == Label::Empty) ||
+                               (label_at({c.i, c.j - 1, c.k}) == Label::Empty &&
+                                label_at({c.i, c.j + 1, c.k}) == Label::Empty) ||
+                               (label_at({c.i, c.j, c.k - 1}) == Label::Empty &&
+                                label_at({c.i, c.j, c.k + 1}) == Label::Empty);
+          acc += on_wall;
+        }
+        return acc;
+      },
+      std::plus<>());
   if (4 * thin <= n) return;
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -98,6 +98,9 @@ class LoadedScene {
   /// The continuous solids (empty for a volume file).
   const SceneGeometry& geometry() const;
   const VoxelizeReport& report() const;
+  /// Every object has its continuous solid in geometry() (meshes, primitives, built-ins; not
+  /// a volume file): `true` normals and the mesh reference are possible. False without objects.
+  bool has_geometry() const;
   /// What loading did, one line each (e.g. "a.off: 3 degenerate faces (...)").
   const std::vector<std::string>& notes() const;
   /// The sources, space-separated.
@@ -120,6 +123,10 @@ class LoadedScene {
   /// Normals of points() by `spec`: on the packed form for tw / zh and true, else on dense().
   /// `true` needs geometry() (InvalidInput naming the object otherwise).
   std::vector<Vec3> normals(const NormalSpec& spec, NormalStats* stats = nullptr) const;
+  /// The estimator `text` names for this scene: "auto" is default_normals(has_geometry());
+  /// `true` / `true:phong` need every object's solid. \throws InvalidInput (an unknown
+  /// estimator, or "DESCRIPTION has no mesh or primitive for object N (...)").
+  NormalSpec normal_spec(const std::string& text) const;
   /// compute_visibility on a visibility structure built once per scene (from the labels when
   /// packed, from dense() otherwise; rebuilt with mixed rays when first asked for them).
   std::vector<PointVisibility> visibility(const std::vector<Vec3>& normals, const Camera& camera,
