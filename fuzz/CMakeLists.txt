@@ -9,7 +9,7 @@ list(APPEND VOX_FUZZ_LIB_SOURCES
   ${src}/camera/camera.cpp ${src}/ray/discrete_ray.cpp ${src}/visibility/visibility.cpp
   ${src}/mesh/primitive.cpp ${src}/mesh/mesh.cpp ${src}/mesh/mesh_io.cpp ${src}/mesh/off.cpp
   ${src}/mesh/obj.cpp ${src}/mesh/ply.cpp ${src}/mesh/stl.cpp ${src}/normals/normals.cpp
-  ${src}/normals/true_normals.cpp ${src}/normals/vcm.cpp ${src}/exact/bvh.cpp
+  ${src}/normals/true_normals.cpp ${src}/normals/vcm.cpp ${src}/exact/bvh.cpp ${src}/exact/cell_grid.cpp
   ${src}/mesh/openmesh_tools.cpp ${src}/mesh/validate.cpp
   ${PROJECT_SOURCE_DIR}/experiments/harness/config.cpp
   ${PROJECT_SOURCE_DIR}/experiments/harness/yaml_util.cpp

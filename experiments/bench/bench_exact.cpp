@@ -108,15 +108,19 @@ void BM_ExactVisibleMesh(benchmark::State& state) {
 void BM_ExactVisibleMeshCgal(benchmark::State& state) {
   exact_visible_mesh(state, true);
 }
+// At 512 the workload is BM_VisExactMesh/512's (same scene, points and camera); the Cgal twin
+// is the in-run baseline of issue #19's exact-reference target.
 BENCHMARK(BM_ExactVisibleMesh)
     ->Arg(128)
     ->Arg(256)
+    ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
 BENCHMARK(BM_ExactVisibleMeshCgal)
     ->Arg(128)
     ->Arg(256)
+    ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "exact/bvh.hpp"
+#include "exact/cell_grid.hpp"
 #include "exact/certified.hpp"
 #include "vox/exact/exact.hpp"
 #include "vox/mesh/mesh.hpp"
@@ -233,6 +234,108 @@ TEST(Bvh, NearestReturnsEveryExactTieLikeBruteForce) {
       bvh.nearest(p, slack, 0.0, dist, found);
       EXPECT_EQ(found, expected) << p.transpose() << " slack " << slack;
     }
+}
+
+// --- the cell grid (nearest searches near the mesh) ----------------------------------------
+
+/// Brute force of Bvh::nearest's contract: every triangle within best + slack.
+template <class Dist>
+std::vector<std::uint32_t> brute_nearest(const std::vector<Bvh::Corners>& tris, double slack,
+                                         Dist&& dist) {
+  double best = kInf;
+  for (std::uint32_t t = 0; t < tris.size(); ++t) best = std::min(best, dist(t, tris[t]));
+  std::vector<std::uint32_t> expected;
+  for (std::uint32_t t = 0; t < tris.size(); ++t)
+    if (dist(t, tris[t]) <= best + slack) expected.push_back(t);
+  return expected;
+}
+
+TEST(CellGrid, NearestEqualsBruteForceNearTheMeshAndDefersFarFromIt) {
+  // Two random soups of small triangles queried in turn (the search's per-thread seed then
+  // comes from the other grid): near a triangle the grid must answer, and every answer, near or
+  // far, must be brute force's. Distance: to the nearest corner (never below the box distance,
+  // so margin 0 is valid).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(0, 1), small(-0.03, 0.03), jitter(-0.01, 0.01);
+  std::vector<Bvh::Corners> soups[2];
+  for (auto& tris : soups)
+    for (int t = 0; t < 800; ++t) {
+      const Vec3 c(uni(rng), uni(rng), 0.5 * uni(rng));
+      tris.push_back({c, c + Vec3(small(rng), small(rng), small(rng)),
+                      c + Vec3(small(rng), small(rng), small(rng))});
+    }
+  const detail::CellGrid grids[2] = {detail::CellGrid(soups[0]), detail::CellGrid(soups[1])};
+  ASSERT_FALSE(grids[0].empty());
+  ASSERT_GT(grids[0].num_cells(), 64u);
+  int near_answered = 0, near = 0, far_answered = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const int g = k % 2;
+    const auto& tris = soups[g];
+    const bool is_near = k % 4 < 2;
+    const Vec3 p =
+        is_near ? Vec3(tris[(k * 7) % tris.size()][1] + Vec3(jitter(rng), jitter(rng), jitter(rng)))
+                : Vec3(2.5 * uni(rng) - 0.75, 2.5 * uni(rng) - 0.75, uni(rng) - 0.25);
+    const double slack = k % 3 == 0 ? 0.01 : 0.0;
+    const auto dist = [&](std::uint32_t, const Bvh::Corners& c) {
+      return std::min({(c[0] - p).norm(), (c[1] - p).norm(), (c[2] - p).norm()});
+    };
+    std::vector<std::uint32_t> found{12345};
+    const bool answered = grids[g].nearest(p, slack, 0.0, dist, found);
+    near += is_near;
+    near_answered += is_near && answered;
+    far_answered += !is_near && answered;
+    if (answered) {
+      EXPECT_EQ(found, brute_nearest(tris, slack, dist)) << p.transpose();
+    }
+  }
+  EXPECT_EQ(near_answered, near) << "a point next to a triangle is always answered";
+  EXPECT_GT(far_answered, 0) << "some far points inside the grid are answered too";
+}
+
+TEST(CellGrid, ExactTiesOnCellFacesAndAFlatMeshMatchBruteForce) {
+  // The lattice of NearestReturnsEveryExactTieLikeBruteForce: flat (one cell thick), cell edge
+  // 1 (every triangle's extent), so points above lattice vertices and edge midpoints lie exactly
+  // on cell faces and are exactly equidistant from several triangles.
+  std::vector<Bvh::Corners> tris;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      tris.push_back({Vec3(i, j, 0), Vec3(i + 1, j, 0), Vec3(i, j + 1, 0)});
+      tris.push_back({Vec3(i + 1, j + 1, 0), Vec3(i, j + 1, 0), Vec3(i + 1, j, 0)});
+    }
+  const detail::CellGrid grid(tris);
+  ASSERT_FALSE(grid.empty());
+  EXPECT_EQ(grid.cell_size(), 1.0);
+  int answered = 0, total = 0;
+  for (int i = 0; i <= 8; ++i)
+    for (int j = 0; j <= 8; ++j)
+      for (const Vec3& p : {Vec3(i, j, 0.25), Vec3(i + 0.5, j, 0.1), Vec3(i, j, 0.0)})
+        for (const double slack : {0.0, 0.3}) {
+          const auto dist = [&](std::uint32_t, const Bvh::Corners& c) {
+            return std::min({(c[0] - p).norm(), (c[1] - p).norm(), (c[2] - p).norm()});
+          };
+          std::vector<std::uint32_t> found;
+          ++total;
+          if (!grid.nearest(p, slack, 0.0, dist, found)) continue;
+          ++answered;
+          EXPECT_EQ(found, brute_nearest(tris, slack, dist)) << p.transpose();
+        }
+  EXPECT_GT(answered, total * 9 / 10);
+}
+
+TEST(CellGrid, AHugeTriangleAmongSmallOnesLeavesTheGridEmpty) {
+  // One triangle spanning the whole box would be listed in every cell: the grid refuses (every
+  // search defers to the BVH) rather than grow past 32 entries per triangle.
+  std::vector<Bvh::Corners> tris = {{Vec3(0, 0, 0), Vec3(100, 0, 100), Vec3(0, 100, 100)}};
+  for (int t = 0; t < 50; ++t) {
+    const Vec3 c(2 * t, t, 50);
+    tris.push_back({c, c + Vec3(0.1, 0, 0), c + Vec3(0, 0.1, 0)});
+  }
+  const detail::CellGrid grid(tris);
+  EXPECT_TRUE(grid.empty());
+  std::vector<std::uint32_t> found;
+  EXPECT_FALSE(grid.nearest(
+      Vec3(1, 1, 1), 0, 0, [](std::uint32_t, const Bvh::Corners&) { return 0.0; }, found));
+  EXPECT_TRUE(detail::CellGrid().empty());
 }
 
 TEST(Bvh, ZeroDirectionComponentsAndAxisRaysNeverDropACandidate) {

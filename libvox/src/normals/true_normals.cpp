@@ -24,6 +24,7 @@
 
 #include "detail/cgal_types.hpp"
 #include "exact/bvh.hpp"
+#include "exact/cell_grid.hpp"
 #include "vox/core/error.hpp"
 #include "vox/core/progress.hpp"
 #include "vox/mesh/remesh.hpp"
@@ -89,6 +90,7 @@ struct MeshSolid {
   TriangleList triangles;
   std::unique_ptr<TriangleTree> tree;  ///< backend Cgal
   detail::Bvh bvh;                     ///< backend Certified (same triangles, same indices)
+  detail::CellGrid grid;  ///< backend Certified: the searches near the mesh (same indices)
   // true:phong only (empty otherwise).
   std::vector<std::array<Vec3, 3>> corner_n;        ///< per face: corner normals
   std::vector<std::array<double, 3>> corner_angle;  ///< per face: angle at each corner
@@ -210,6 +212,7 @@ MeshSolid::MeshSolid(const TriangleMesh& m, const std::string& name, bool phong,
     tree->accelerate_distance_queries();  // built now, so concurrent const queries are safe
   } else {
     bvh = detail::Bvh(corners);
+    grid = detail::CellGrid(corners);
   }
 }
 
@@ -336,7 +339,10 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
       return (closest_on_triangle(p_ws, c[0], c[1], c[2]).point - p_ws).norm();
     };
     thread_local std::vector<std::uint32_t> found;
-    m.bvh.nearest(p_ws, 2 * m.eps, m.eps, own, found);
+    // The grid answers points near the mesh (the 27 cells around the query prove it), the
+    // BVH the others; both return exactly the set described above (cell_grid.hpp).
+    if (!m.grid.nearest(p_ws, 2 * m.eps, m.eps, own, found))
+      m.bvh.nearest(p_ws, 2 * m.eps, m.eps, own, found);
     for (const std::uint32_t t : found) tris.push_back(t);
   }
 
