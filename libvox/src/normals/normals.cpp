@@ -468,9 +468,7 @@ ObjectId object_at(const ClassifiedScene& scene, Coord p, const char* who) {
 void require_tw(const NormalSpec& spec, const char* who) {
   if (spec.kind != NormalSpec::Kind::ThurmerWuthrich)
     throw InvalidInput(std::string(who) + ": needs a tw estimator, got '" + spec.name() + "'");
-  if (!spec.world_rule() && (spec.radius < 1 || spec.radius > kMaxRadius))
-    throw InvalidInput(std::string(who) + ": radius " + std::to_string(spec.radius) +
-                       " is outside 1.." + std::to_string(kMaxRadius));
+  // The radius range is checked by spec.radius_voxels, which every caller calls next.
 }
 
 }  // namespace
