@@ -306,6 +306,8 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
   const MeshSolid& m = *s.mesh;
   thread_local std::vector<std::size_t> tris;  // reused: no allocation per query
   tris.clear();
+  thread_local std::vector<std::pair<std::uint32_t, TriangleClosest>> evaluated;
+  evaluated.clear();
   if (m.tree) {
     const detail::Point3 pt = detail::to_point(p_ws);
     const auto hit = m.tree->closest_point_and_primitive(pt);
@@ -335,8 +337,13 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
     // its (lowered) box distance exceeds best + 2ε + ε, i.e. assuming the own distance of a
     // triangle is never below its true distance by ε = 1e-9 × diagonal (its rounding is
     // ~1e-16 relative), the same assumption under which the CGAL box query finds them.
-    const auto own = [&](std::uint32_t, const detail::Bvh::Corners& c) {
-      return (closest_on_triangle(p_ws, c[0], c[1], c[2]).point - p_ws).norm();
+    // The search's results are kept (few: ~5 per query) for the loop below, which would
+    // compute the very same values again (same function, same corner doubles).
+    evaluated.clear();
+    const auto own = [&](std::uint32_t t, const detail::Bvh::Corners& c) {
+      const TriangleClosest tc = closest_on_triangle(p_ws, c[0], c[1], c[2]);
+      evaluated.push_back({t, tc});
+      return (tc.point - p_ws).norm();
     };
     thread_local std::vector<std::uint32_t> found;
     // The grid answers points near the mesh (the 27 cells around the query prove it), the
@@ -356,7 +363,11 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
   double dmin = std::numeric_limits<double>::infinity();
   for (std::size_t t : tris) {
     const std::size_t f = m.tri_face[t];
-    const auto c = closest_on_triangle(p_ws, m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]);
+    const auto known = std::find_if(evaluated.begin(), evaluated.end(),
+                                    [&](const auto& e) { return e.first == t; });
+    const auto c = known != evaluated.end()
+                       ? known->second
+                       : closest_on_triangle(p_ws, m.V[m.F[f][0]], m.V[m.F[f][1]], m.V[m.F[f][2]]);
     const double dist = (c.point - p_ws).norm();
     dmin = std::min(dmin, dist);
     cands.push_back({f, c, dist});
