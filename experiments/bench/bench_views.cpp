@@ -13,7 +13,9 @@
 //                  (the same structure the scene layer builds, from its labels)
 //   2 naive        what a per-view rebuild costs: the normals, a VisibilityAccel and the
 //                  decisions, every view
-//   3 exact shared the exact reference's visible() (LoadedScene::reference, mesh, built once)
+//   3 exact shared the exact reference's visible() (LoadedScene::reference, mesh, built once;
+//                  its first visible() also computes m(p) and N of every point, which the
+//                  later views reuse: that once-per-scene cost is inside the timed views)
 //   4 exact naive  a new ExactReference (mesh) and its visible() every view
 // The exact modes run 4 of the 64 cameras (every 16th): one view costs about a second.
 // (0)/(1) is the per-view overhead of the scene layer, (2)/(0) and (4)/(3) what building once

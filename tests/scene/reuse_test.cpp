@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vox/core/error.hpp"
@@ -165,4 +166,40 @@ TEST(SceneReuse, AReferenceTheSceneCannotHaveIsRefusedEachTime) {
   EXPECT_EQ(ls.count("reference"), 0u);
   EXPECT_NO_THROW(ls.reference(ReferenceKind::Cubes));
   EXPECT_EQ(ls.count("reference"), 1u);
+}
+
+TEST(SceneReuse, ExactViewsShareTheClosestPointsAndGiveThePerPointDecision) {
+  // ExactReference::visible computes m(p) and N once (closest_points) and decides every view
+  // from them. Oracles: the fused per-point path (MeshReference::exact_visible on the grid and
+  // the points) and query_point per point, for every view; the first views run on two threads
+  // at once (one computes the shared half, the other waits for it).
+  const LoadedScene ls = two_spheres(Storage::Packed);
+  const std::vector<Camera> cams = views(ls.spec());
+  const ExactReference& ref = ls.reference(ReferenceKind::Mesh, kCoarse);
+  const MeshReference& mesh = *ref.mesh();
+  std::vector<std::uint8_t> first[2];
+  std::thread other([&] { first[1] = ref.visible(cams[1]); });
+  first[0] = ref.visible(cams[0]);
+  other.join();
+  for (std::size_t v = 0; v < cams.size(); ++v) {
+    const auto shared = v < 2 ? first[v] : ref.visible(cams[v]);
+    EXPECT_EQ(shared, mesh.exact_visible(ls.spec(), ls.points(), cams[v])) << "view " << v;
+    std::size_t visible = 0;
+    for (std::size_t n = 0; n < ls.points().size(); n += 7) {
+      const auto q =
+          mesh.query_point(ls.points().objects[n], ls.spec().world(ls.points().points[n]), cams[v]);
+      EXPECT_EQ(shared[n], q.is_visible() ? 1 : 0) << "view " << v << " point " << n;
+    }
+    for (const auto b : shared) visible += b;
+    EXPECT_GT(visible, 0u) << "view " << v;
+  }
+  const auto cp = mesh.closest_points(ls.spec(), ls.points());
+  ASSERT_EQ(cp.closest.size(), ls.points().size());
+  const auto q0 =
+      mesh.query_point(ls.points().objects[0], ls.spec().world(ls.points().points[0]), cams[0]);
+  EXPECT_EQ(cp.closest[0], q0.closest);
+  EXPECT_EQ(cp.normal[0], q0.normal);
+  MeshReference::ClosestPoints bad = cp;
+  bad.normal.pop_back();
+  EXPECT_THROW((void)mesh.exact_visible(bad, cams[0]), InvalidInput);
 }

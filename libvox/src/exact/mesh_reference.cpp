@@ -389,13 +389,19 @@ ExactPointQuery MeshReference::query_point(ObjectId object, const Vec3& p_ws,
     throw InvalidInput("exact reference 'mesh' needs the source mesh or primitive of object " +
                        std::to_string(object));
   const TrueNormals::Query q = m.normals->query(m.solid_of[object], p_ws);
+  return decide_point(q.closest, q.normal, camera);
+}
+
+ExactPointQuery MeshReference::decide_point(const Vec3& closest, const Vec3& normal,
+                                            const Camera& camera) const {
+  const Impl& m = *m_impl;
   ExactPointQuery out;
-  out.closest = q.closest;
-  out.normal = q.normal;
-  const Vec3 r = camera.to_viewer(q.closest);
-  out.is_front_facing = q.normal.dot(r) > 0.0;
+  out.closest = closest;
+  out.normal = normal;
+  const Vec3 r = camera.to_viewer(closest);
+  out.is_front_facing = normal.dot(r) > 0.0;
   if (!out.is_front_facing) return out;
-  const Vec3 start = q.closest + m.eps * q.normal;
+  const Vec3 start = closest + m.eps * normal;
   if (camera.is_perspective())
     out.is_occluded = any_hit(start, camera.centre() - start, 1.0);
   else
@@ -403,9 +409,7 @@ ExactPointQuery MeshReference::query_point(ObjectId object, const Vec3& p_ws,
   return out;
 }
 
-std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
-                                                       const SurfacePoints& points,
-                                                       const Camera& camera) const {
+void MeshReference::require_solids(const SurfacePoints& points) const {
   if (points.objects.size() != points.points.size())
     throw InvalidInput("exact reference 'mesh': " + std::to_string(points.points.size()) +
                        " points but " + std::to_string(points.objects.size()) + " object ids");
@@ -417,6 +421,48 @@ std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
       throw InvalidInput("exact reference 'mesh' needs the source mesh or primitive of object " +
                          std::to_string(id));
   }
+}
+
+MeshReference::ClosestPoints MeshReference::closest_points(const GridSpec& spec,
+                                                           const SurfacePoints& points) const {
+  require_solids(points);
+  ClosestPoints cp;
+  cp.closest.resize(points.size());
+  cp.normal.resize(points.size());
+  ProgressScope progress("exact reference: closest points", points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t n = r.begin(); n != r.end(); ++n) {
+                        const TrueNormals::Query q = m_impl->normals->query(
+                            m_impl->solid_of[points.objects[n]], spec.world(points.points[n]));
+                        cp.closest[n] = q.closest;
+                        cp.normal[n] = q.normal;
+                      }
+                      progress.advance(r.size());
+                    });
+  return cp;
+}
+
+std::vector<std::uint8_t> MeshReference::exact_visible(const ClosestPoints& cp,
+                                                       const Camera& camera) const {
+  if (cp.closest.size() != cp.normal.size())
+    throw InvalidInput("exact reference 'mesh': " + std::to_string(cp.closest.size()) +
+                       " closest points but " + std::to_string(cp.normal.size()) + " normals");
+  std::vector<std::uint8_t> out(cp.closest.size(), 0);
+  ProgressScope progress("exact reference", cp.closest.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cp.closest.size(), 64),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t n = r.begin(); n != r.end(); ++n)
+                        out[n] = decide_point(cp.closest[n], cp.normal[n], camera).is_visible();
+                      progress.advance(r.size());
+                    });
+  return out;
+}
+
+std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
+                                                       const SurfacePoints& points,
+                                                       const Camera& camera) const {
+  require_solids(points);
   std::vector<std::uint8_t> out(points.size(), 0);
   ProgressScope progress("exact reference", points.size());
   tbb::parallel_for(

@@ -2,6 +2,8 @@
 // ExactReference (vox/scene/reference.hpp): the mesh or the cube reference behind one handle.
 #include "vox/scene/reference.hpp"
 
+#include <mutex>
+
 #include "vox/core/error.hpp"
 #include "vox/core/stopwatch.hpp"
 
@@ -26,6 +28,10 @@ struct ExactReference::Impl {
   ReferenceKind kind = ReferenceKind::Mesh;
   std::unique_ptr<MeshReference> mesh;
   std::unique_ptr<CubeSolids> cubes;
+  /// m(p) and N of the scene's points (mesh reference): camera-independent, so computed by the
+  /// first view and read by every later one.
+  std::once_flag closest_once;
+  MeshReference::ClosestPoints closest;
 };
 
 ExactReference::ExactReference(const LoadedScene& scene, ReferenceKind kind,
@@ -58,7 +64,11 @@ ReferenceKind ExactReference::kind() const {
 }
 
 std::vector<std::uint8_t> ExactReference::visible(const Camera& camera) const {
-  if (m_impl->mesh) return m_impl->mesh->exact_visible(*m_impl->spec, *m_impl->points, camera);
+  if (m_impl->mesh) {
+    Impl& m = *m_impl;
+    std::call_once(m.closest_once, [&] { m.closest = m.mesh->closest_points(*m.spec, *m.points); });
+    return m.mesh->exact_visible(m.closest, camera);
+  }
   return cube_visible(*m_impl->dense, *m_impl->points, camera);
 }
 

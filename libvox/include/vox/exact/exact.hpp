@@ -148,6 +148,17 @@ class MeshReference final : public ExactSolids {
   /// \throws InvalidInput naming the first object of `points` without a solid.
   std::vector<std::uint8_t> exact_visible(const GridSpec& spec, const SurfacePoints& points,
                                           const Camera& camera) const;
+  /// The camera-independent half of exact_visible: m(p) and its true normal N for every point
+  /// (at spec.world(point)), in the order of `points`. Parallel, deterministic. Views of one
+  /// scene share it (ExactReference::visible computes it once). 48 bytes per point.
+  /// 	hrows InvalidInput as exact_visible.
+  struct ClosestPoints {
+    std::vector<Vec3> closest, normal;
+  };
+  ClosestPoints closest_points(const GridSpec& spec, const SurfacePoints& points) const;
+  /// exact_visible(spec, points, camera) from cp = closest_points(spec, points): the same
+  /// bytes (the same decision on the same m(p) and N), without the nearest searches.
+  std::vector<std::uint8_t> exact_visible(const ClosestPoints& cp, const Camera& camera) const;
   std::vector<std::uint8_t> exact_visible(const ClassifiedScene& scene, const SurfacePoints& points,
                                           const Camera& camera) const {
     return exact_visible(scene.spec(), points, camera);
@@ -184,6 +195,9 @@ class MeshReference final : public ExactSolids {
   double distance_to_solid(int solid, const Vec3& x, double cap) const override;
 
  private:
+  /// query_point's decision once m(p) and its true normal are known.
+  ExactPointQuery decide_point(const Vec3& closest, const Vec3& normal, const Camera& camera) const;
+  void require_solids(const SurfacePoints& points) const;
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };

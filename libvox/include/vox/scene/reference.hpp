@@ -34,7 +34,9 @@ class ExactReference {
 
   ReferenceKind kind() const;
   /// 1 = exactly visible, per point of scene.points() (MeshReference::exact_visible or
-  /// cube_visible).
+  /// cube_visible). The mesh reference's camera-independent half (m(p) and N per point,
+  /// MeshReference::closest_points) is computed by the first call and reused by the others
+  /// (thread-safe), so each further view costs only the decisions and their shadow rays.
   std::vector<std::uint8_t> visible(const Camera& camera) const;
   /// Exact depth image (render_depth_mesh or render_depth_cubes).
   DepthImage depth(const Camera& camera, const ImageFrame& frame) const;
