@@ -429,7 +429,7 @@ MeshReference::ClosestPoints MeshReference::closest_points(const GridSpec& spec,
   ClosestPoints cp;
   cp.closest.resize(points.size());
   cp.normal.resize(points.size());
-  ProgressScope progress("exact reference: closest points", points.size());
+  ProgressScope progress("closest points", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t n = r.begin(); n != r.end(); ++n) {
