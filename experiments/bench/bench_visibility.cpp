@@ -129,13 +129,20 @@ void BM_VisFastOneThread(benchmark::State& state) {
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   auto& shortcuts = vox::detail::fast_path_counts();
   const std::uint64_t jumps0 = shortcuts.jumps, long0 = shortcuts.long_jumps,
-                      past0 = shortcuts.past_objects;
+                      past0 = shortcuts.past_objects, jumped0 = shortcuts.jumped_voxels,
+                      counted0 = shortcuts.counted_voxels;
   time_fast(state, p, camera(p, state.range(2) != 0), halfspace(static_cast<int>(state.range(1))));
   // Shortcuts per ray (the fast path's own counts, see detail::FastPathCounts).
   const double rays = state.counters["rays_per_s"].value;  // not yet a rate: rays x iterations
   state.counters["jumps_per_ray"] = double(shortcuts.jumps - jumps0) / rays;
   state.counters["long_jumps_per_ray"] = double(shortcuts.long_jumps - long0) / rays;
   state.counters["past_objects_per_ray"] = double(shortcuts.past_objects - past0) / rays;
+  state.counters["jumped_per_ray"] = double(shortcuts.jumped_voxels - jumped0) / rays;
+  // Steps per ray the fast path visited one by one (neither jumped nor counted at the end).
+  const double steps = state.counters["steps_per_ray"].value * rays;
+  state.counters["visited_per_ray"] = (steps - double(shortcuts.jumped_voxels - jumped0) -
+                                       double(shortcuts.counted_voxels - counted0)) /
+                                      rays;
   state.SetLabel(label(static_cast<int>(state.range(1)), state.range(2) != 0) + ", 1 thread");
 }
 

@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include <climits>
+#include <limits>
 #include <random>
 
 #include "ray/ray_walk.hpp"
@@ -665,6 +666,71 @@ TEST(FastVisibility, RandomPerspectiveCamerasEqualReference) {
   }
   EXPECT_GT(compared, 1000u);
   EXPECT_GT(decided, 50000u);
+}
+
+// The fast path decides front/back facing in perspective views without normalizing r̃_p when
+// N·(c − w) is clearly positive or negative (a certified margin), the reference's N·r̃ > 0
+// otherwise: normals nearly perpendicular to r̃_p (N = t + ε·r̃ with t ⊥ r̃, ε from 0 through the
+// rounding level to clearly non-zero), and zero, huge, tiny, infinite and NaN normals, give the
+// reference's answer for every point.
+TEST(FastVisibility, NearlyTangentNormalsFaceAsInTheReference) {
+  int failures = 0;
+  std::size_t compared = 0, front = 0, back = 0;
+  const double eps[] = {0.0,    1e-18, -1e-18, 1e-17, -1e-17, 3e-16, -3e-16, 1e-15,
+                        -1e-15, 1e-13, -1e-13, 1e-11, -1e-11, 1e-8,  -1e-8,  0.25};
+  for (unsigned seed = 90; seed < 96 && failures == 0; ++seed) {
+    Case c = make_case(random_scene(seed), seed);
+    if (c.points.size() == 0) continue;
+    const GridSpec& spec = c.scene.spec();
+    for (const Camera& cam : perspective_views(c, seed)) {
+      std::mt19937 rng(seed);
+      std::normal_distribution<double> g;
+      for (std::size_t n = 0; n < c.points.size(); ++n) {
+        const Vec3 r = cam.to_viewer(spec.world(c.points.points[n]));
+        const Vec3 t = r.cross(Vec3(g(rng), g(rng), g(rng))).normalized();
+        const double e = eps[(n + seed) % std::size(eps)];
+        Vec3 normal = t + e * r;
+        switch (n % 23) {
+          case 0:
+            normal = Vec3::Zero();
+            break;
+          case 1:
+            normal *= 1e300;
+            break;
+          case 2:
+            normal *= 1e-300;
+            break;
+          case 3:
+            normal.x() = std::numeric_limits<double>::infinity();
+            break;
+          case 4:
+            normal.y() = std::numeric_limits<double>::quiet_NaN();
+            break;
+          default:
+            break;
+        }
+        c.normals[n] = normal;
+      }
+      for (const char* crit : {"halfspace", "strict"}) {
+        VisibilityOptions opt;
+        opt.rays = parse_ray_options(seed % 2 ? "26" : "6");
+        opt.criterion = Criterion::parse(crit);
+        std::vector<PointVisibility> ref;
+        try {
+          ref = reference(c, cam, opt);
+        } catch (const InvalidInput&) {
+          continue;  // centre in an object
+        }
+        expect_same(ref, compute_visibility(c.scene, c.points, c.normals, cam, opt),
+                    "seed " + std::to_string(seed) + " " + to_string(cam) + " " + crit, failures);
+        ++compared;
+        for (const auto& v : ref) (v.state == PointState::BackFacing ? back : front) += 1;
+      }
+    }
+  }
+  EXPECT_GT(compared, 50u);
+  EXPECT_GT(front, 5000u);
+  EXPECT_GT(back, 5000u);
 }
 
 /// A few small objects in a large grid (brick layers of empty space between them): the fast

@@ -86,6 +86,8 @@ struct FastPathCounts {
   std::atomic<std::uint64_t> long_jumps{0};     ///< of those, jumps of more than 3 bricks' widths
   std::atomic<std::uint64_t> jumped_voxels{0};  ///< voxels consumed by those jumps
   std::atomic<std::uint64_t> past_objects{0};   ///< rays ended early by ahead_boxes
+  /// Voxels of rays ended early (by ahead_boxes or the objects' box) counted, not visited.
+  std::atomic<std::uint64_t> counted_voxels{0};
 };
 FastPathCounts& fast_path_counts();
 

@@ -406,13 +406,58 @@ struct StepTable {
   }
 };
 
+/// r̃_p exactly as the reference computes it (camera.to_viewer(world(p))), computed on first
+/// use: a perspective ray needs it only for a halfspace decision at a surface voxel, and most
+/// points are classified back or front facing without it (front_facing below).
+struct ViewerDir {
+  const Camera& camera;
+  Vec3 w;  // world(p)
+  bool known = false;
+  Vec3 r = Vec3::Zero();
+  const Vec3& get() {
+    if (!known) {
+      r = camera.to_viewer(w);
+      known = true;
+    }
+    return r;
+  }
+};
+
+/// The reference's test N · r̃ > 0 (r̃ = to_viewer(w), perspective camera with centre c),
+/// decided where possible from d = c − w (the difference to_viewer normalizes, computed alike)
+/// without the square root and divisions. With D = N·d and M = Σ|N_b d_b| exact: to_viewer's
+/// r̃_b = d_b/|d|·(1 + ρ_b), |ρ_b| <= 5u (squared norm γ3, root, division), and the computed
+/// dot is Σ N_b r̃_b (1 + σ_b), |σ_b| <= γ3, so it equals D/|d| within 8.2u·M/|d| and has D's
+/// sign when |D| > 8.2u·M (u = 2^-53). The computed s = fl(D) and m = fl(M) are within γ3·M,
+/// so |s| > 2^-40·m proves it with a wide margin (directed rounding doubles u: still covered).
+/// The range guards keep every product and the squared norm clear of overflow and of the
+/// subnormal range (whose absolute errors the relative bounds do not cover); anything else
+/// (including NaN) takes the reference's own computation.
+inline bool front_facing(const Vec3& normal, const Vec3& c, ViewerDir& dir) {
+  const double d0 = c.x() - dir.w.x(), d1 = c.y() - dir.w.y(), d2 = c.z() - dir.w.z();
+  const double p0 = normal.x() * d0, p1 = normal.y() * d1, p2 = normal.z() * d2;
+  const double s = p0 + p1 + p2, m = std::abs(p0) + std::abs(p1) + std::abs(p2);
+  const double dmax = std::max({std::abs(d0), std::abs(d1), std::abs(d2)});
+  const double nmax = std::max({std::abs(normal.x()), std::abs(normal.y()), std::abs(normal.z())});
+  if (dmax >= 0x1p-500 && dmax <= 0x1p500 && nmax <= 0x1p400 && m >= 0x1p-600 * dmax) {
+    if (s > 0x1p-40 * m) return true;
+    if (s < -0x1p-40 * m) return false;
+  }
+  return normal.dot(dir.get()) > 0.0;
+}
+
 /// FastPathCounts of one chunk of points, added to the global counts at the chunk's end.
 struct Tally {
-  std::uint64_t jumps = 0, long_jumps = 0, jumped = 0, past = 0;
+  std::uint64_t jumps = 0, long_jumps = 0, jumped = 0, past = 0, counted = 0;
   void jump(std::int32_t n) {
     jumps += n > 0;
     long_jumps += n > 3 * kB;
     jumped += static_cast<std::uint64_t>(n);
+  }
+  /// A visible ray ended after `visited` of its `total` steps (the rest only counted).
+  PointVisibility ended(std::int32_t visited, std::int32_t total) {
+    counted += static_cast<std::uint64_t>(total - visited);
+    return {PointState::Visible, {-1, -1, -1}, total};
   }
   void flush() const {
     auto& c = detail::fast_path_counts();
@@ -420,6 +465,7 @@ struct Tally {
     c.long_jumps += long_jumps;
     c.jumped_voxels += jumped;
     c.past_objects += past;
+    c.counted_voxels += counted;
   }
 };
 
@@ -452,8 +498,8 @@ struct Query {
 
   /// The reference's decision at a non-empty voxel q (Sect. 3): true when q decides p.
   /// `brick` is the brick's table value (full or mixed slot), label already known non-empty.
-  bool decide(Label label, const MixedBrick* m, int w, unsigned bit, Coord q, Coord p,
-              const Vec3& r, std::int32_t steps, PointVisibility& out) const {
+  bool decide(Label label, const MixedBrick* m, int w, unsigned bit, Coord q, Coord p, ViewerDir& r,
+              std::int32_t steps, PointVisibility& out) const {
     if (label == Label::Inside) {
       out = {PointState::OccludedInside, q, steps};
       return true;
@@ -469,7 +515,8 @@ struct Query {
       case Criterion::Kind::HalfSpace: {
         const std::uint64_t below = bit == 0 ? 0 : (m->surface[w] << (64 - bit));
         const std::int32_t n = perm[m->base + m->rank[w] + std::popcount(below)];
-        occludes = detail::halfspace_occludes(normals[static_cast<std::size_t>(n)], r, q, p, eps2);
+        occludes =
+            detail::halfspace_occludes(normals[static_cast<std::size_t>(n)], r.get(), q, p, eps2);
         break;
       }
     }
@@ -539,7 +586,7 @@ struct Query {
   }
 
   /// Orthographic 26/6/6s: walk the shared step table.
-  PointVisibility walk_table(Coord p, const Vec3& r, Tally& tally) const {
+  PointVisibility walk_table(Coord p, ViewerDir& r, Tally& tally) const {
     const StepTable& T = *steps_table;
     const auto* E = T.entries.data();
     const auto size = static_cast<std::int32_t>(T.entries.size());
@@ -563,7 +610,7 @@ struct Query {
       // Past the objects' box nothing can stop the ray. Only walk voxels are monotone along
       // the ray; a supercover block voxel outside the box may precede one inside it.
       if (!in_box(q)) {
-        if (e.walk) return {PointState::Visible, {-1, -1, -1}, total_listed(p)};
+        if (e.walk) return tally.ended(steps, total_listed(p));
         ++i;
         continue;
       }
@@ -585,7 +632,7 @@ struct Query {
         }
         if (rest_misses_objects(q, T.sign, rest_lo, rest_hi)) {
           ++tally.past;
-          return {PointState::Visible, {-1, -1, -1}, total_listed(p)};
+          return tally.ended(steps, total_listed(p));
         }
         // Every entry before j lies in this brick (and in the grid): listed, all empty. (At a
         // walk entry |d_b| is the largest offset reached so far; block voxels come between.)
@@ -660,13 +707,13 @@ struct Query {
   /// passed by DiscreteRay::jump_within where the model supports it. The ray's walk runs
   /// inline (detail::RayWalk on 64-bit terms) unless it needs 128-bit terms.
   /// `walk`: scratch reused from ray to ray (make_narrow_walk resets it).
-  PointVisibility walk_ray(Coord p, const Vec3& r, detail::RayWalk<std::int64_t>& walk,
+  PointVisibility walk_ray(Coord p, ViewerDir& r, detail::RayWalk<std::int64_t>& walk,
                            Tally& tally) const {
     RayOptions rays = options.rays;
     const bool use_near = rays.model == RayModel::Mixed;
     rays.near_is_dilated = true;
     const Grid3<std::uint8_t>* near = use_near ? &layout.near : nullptr;
-    const RayTarget along = camera.is_perspective() ? RayTarget{} : RayTarget::along(r);
+    const RayTarget along = camera.is_perspective() ? RayTarget{} : RayTarget::along(r.get());
     const RayTarget& target = camera.is_perspective() ? persp_target : along;
     if (detail::make_narrow_walk(p, target, spec.dims, rays, near, walk))
       return walk_with(walk, p, r, tally);
@@ -675,7 +722,7 @@ struct Query {
   }
 
   template <class Ray>
-  PointVisibility walk_with(Ray& ray, Coord p, const Vec3& r, Tally& tally) const {
+  PointVisibility walk_with(Ray& ray, Coord p, ViewerDir& r, Tally& tally) const {
     const int sign[3] = {ray.sign(0), ray.sign(1), ray.sign(2)};
     const std::uint8_t* reach = layout.empty_reach(octant_of(sign));
     Coord q;
@@ -718,8 +765,7 @@ struct Query {
       if (!listed) break;
       if (rest == kUnknown) rest_from = steps;
       if (!in_box(q)) {
-        if (ray.at_walk_voxel())
-          return {PointState::Visible, {-1, -1, -1}, steps + ray.count_rest()};
+        if (ray.at_walk_voxel()) return tally.ended(steps, steps + ray.count_rest());
         continue;  // a supercover block voxel (see walk_table)
       }
       const std::size_t id = brick_id(nb, q.i, q.j, q.k);
@@ -734,15 +780,15 @@ struct Query {
             if (rest >= 0) {
               if (rest_misses_objects(q, sign, rest_lo, rest_hi)) {
                 ++tally.past;
-                return {PointState::Visible, {-1, -1, -1}, rest_from + rest};
+                return tally.ended(steps, rest_from + rest);
               }
             } else if (past_objects(q, sign)) {
               ++tally.past;
-              return {PointState::Visible, {-1, -1, -1}, steps + ray.count_rest()};
+              return tally.ended(steps, steps + ray.count_rest());
             }
           } else if (past_objects(q, sign)) {
             ++tally.past;
-            return {PointState::Visible, {-1, -1, -1}, steps + ray.count_rest()};
+            return tally.ended(steps, steps + ray.count_rest());
           }
         }
         int blo[3], bhi[3];
@@ -800,6 +846,10 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
     table.emplace(camera.to_viewer(spec.world(points.points[0])), spec.dims, options.rays);
     Q.steps_table = &*table;
   }
+  // r̃_p: one value for an orthographic camera; per point from the centre otherwise.
+  const bool ortho = !camera.is_perspective();
+  const Vec3 ortho_r = ortho ? camera.to_viewer(Vec3::Zero()) : Vec3::Zero();
+  const Vec3 centre = ortho ? Vec3::Zero() : camera.centre();
   std::vector<PointVisibility> out(points.size());
   ProgressScope progress("visibility", points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& rg) {
@@ -812,8 +862,12 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
       const Vec3 w(spec.origin.x() + spec.h * static_cast<double>(p.i),
                    spec.origin.y() + spec.h * static_cast<double>(p.j),
                    spec.origin.z() + spec.h * static_cast<double>(p.k));
-      const Vec3 r = camera.to_viewer(w);
-      if (!(normals[n].dot(r) > 0.0)) {
+      ViewerDir r{camera, w};
+      if (ortho) {
+        r.r = ortho_r;  // to_viewer's value for every point
+        r.known = true;
+      }
+      if (!(ortho ? normals[n].dot(r.r) > 0.0 : front_facing(normals[n], centre, r))) {
         out[n] = PointVisibility{};  // back facing
         continue;
       }
