@@ -13,7 +13,8 @@ CellGrid::CellGrid(const std::vector<Corners>& triangles) {
     throw InvalidInput("cell grid: too many triangles (" + std::to_string(triangles.size()) + ")");
   const std::size_t n = triangles.size();
   m_tri = triangles;
-  std::vector<std::array<double, 6>> box(n);  // per triangle: lo xyz, hi xyz
+  m_box.resize(n);
+  auto& box = m_box;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   std::vector<double> extent(n);
   for (std::size_t t = 0; t < n; ++t) {
@@ -89,9 +90,7 @@ CellGrid::CellGrid(const std::vector<Corners>& triangles) {
           m_entries[count[(static_cast<std::size_t>(k) * static_cast<std::size_t>(m_dims[1]) +
                            static_cast<std::size_t>(j)) *
                               static_cast<std::size_t>(m_dims[0]) +
-                          static_cast<std::size_t>(i)]++] = {
-              {box[t][0], box[t][1], box[t][2], box[t][3], box[t][4], box[t][5]},
-              static_cast<std::uint32_t>(t)};
+                          static_cast<std::size_t>(i)]++] = static_cast<std::uint32_t>(t);
   }
 }
 

@@ -26,8 +26,10 @@ class CellGrid {
   /// Over `triangles` (triangle i = corners i, every corner finite). Cell edge s: the median of
   /// the triangles' largest box extents, enlarged so that there are at most
   /// max(4096, 8 × #triangles) cells. Each triangle is listed in every cell its bounding box
-  /// meets. The grid stays empty (every search returns false) when the lists would exceed
-  /// 32 entries per triangle on average (a few huge triangles among small ones).
+  /// meets. Memory: 120 bytes per triangle (corners, box) + 4 per list entry (~4 per triangle
+  /// on tessellated surfaces) + 4 per cell. The grid stays empty (every search returns false) when
+  /// the lists would exceed 32 entries per triangle on average (a few huge triangles among small
+  /// ones).
   explicit CellGrid(const std::vector<Corners>& triangles);
 
   bool empty() const { return m_start.empty(); }
@@ -60,13 +62,10 @@ class CellGrid {
   Vec3 m_lo = Vec3::Zero();
   double m_s = 0, m_inv_s = 0, m_pad = 0;
   std::array<int, 3> m_dims{0, 0, 0};
-  std::vector<std::uint32_t> m_start;  ///< per cell (x fastest): first entry; one more at the end
-  struct Entry {                       ///< a triangle of a cell: its box (lo xyz, hi xyz) and index
-    double box[6];
-    std::uint32_t tri;
-  };
-  std::vector<Entry> m_entries;
-  std::vector<Corners> m_tri;  ///< by triangle index
+  std::vector<std::uint32_t> m_start;    ///< per cell (x fastest): first entry; one more at the end
+  std::vector<std::uint32_t> m_entries;  ///< per cell: its triangles' indices
+  std::vector<Corners> m_tri;            ///< by triangle index
+  std::vector<std::array<double, 6>> m_box;  ///< by triangle index: lo xyz, hi xyz
 
   int cell_index(double v, int a) const {
     const double f = std::floor((v - m_lo[a]) * m_inv_s);
@@ -111,9 +110,8 @@ bool CellGrid::nearest(const Vec3& x, double slack, double margin, Distance&& di
             static_cast<std::size_t>(m_dims[0]) +
         static_cast<std::size_t>(c[0] + ox);
     for (std::uint32_t e = m_start[cell]; e < m_start[cell + 1]; ++e) {
-      const Entry& en = m_entries[e];
-      const std::uint32_t t = en.tri;
-      const double* b = en.box;
+      const std::uint32_t t = m_entries[e];
+      const double* b = m_box[t].data();
       double g = 0;
       for (int i = 0; i < 3; ++i) {
         const double d = std::max({b[i] - x[i], 0.0, x[i] - b[i + 3]});
