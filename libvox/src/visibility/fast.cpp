@@ -423,6 +423,12 @@ struct ViewerDir {
   }
 };
 
+/// r̃ of an orthographic view: the same for every point.
+struct FixedDir {
+  const Vec3& r;
+  const Vec3& get() const { return r; }
+};
+
 /// The reference's test N · r̃ > 0 (r̃ = to_viewer(w), perspective camera with centre c),
 /// decided where possible from d = c − w (the difference to_viewer normalizes, computed alike)
 /// without the square root and divisions. With D = N·d and M = Σ|N_b d_b| exact: to_viewer's
@@ -498,7 +504,8 @@ struct Query {
 
   /// The reference's decision at a non-empty voxel q (Sect. 3): true when q decides p.
   /// `brick` is the brick's table value (full or mixed slot), label already known non-empty.
-  bool decide(Label label, const MixedBrick* m, int w, unsigned bit, Coord q, Coord p, ViewerDir& r,
+  template <class Dir>
+  bool decide(Label label, const MixedBrick* m, int w, unsigned bit, Coord q, Coord p, Dir& r,
               std::int32_t steps, PointVisibility& out) const {
     if (label == Label::Inside) {
       out = {PointState::OccludedInside, q, steps};
@@ -586,7 +593,8 @@ struct Query {
   }
 
   /// Orthographic 26/6/6s: walk the shared step table.
-  PointVisibility walk_table(Coord p, ViewerDir& r, Tally& tally) const {
+  [[gnu::always_inline]] PointVisibility walk_table(Coord p, const FixedDir& r,
+                                                    Tally& tally) const {
     const StepTable& T = *steps_table;
     const auto* E = T.entries.data();
     const auto size = static_cast<std::int32_t>(T.entries.size());
@@ -707,7 +715,8 @@ struct Query {
   /// passed by DiscreteRay::jump_within where the model supports it. The ray's walk runs
   /// inline (detail::RayWalk on 64-bit terms) unless it needs 128-bit terms.
   /// `walk`: scratch reused from ray to ray (make_narrow_walk resets it).
-  PointVisibility walk_ray(Coord p, ViewerDir& r, detail::RayWalk<std::int64_t>& walk,
+  template <class Dir>
+  PointVisibility walk_ray(Coord p, Dir& r, detail::RayWalk<std::int64_t>& walk,
                            Tally& tally) const {
     RayOptions rays = options.rays;
     const bool use_near = rays.model == RayModel::Mixed;
@@ -721,8 +730,8 @@ struct Query {
     return walk_with(ray, p, r, tally);
   }
 
-  template <class Ray>
-  PointVisibility walk_with(Ray& ray, Coord p, ViewerDir& r, Tally& tally) const {
+  template <class Ray, class Dir>
+  [[gnu::always_inline]] PointVisibility walk_with(Ray& ray, Coord p, Dir& r, Tally& tally) const {
     const int sign[3] = {ray.sign(0), ray.sign(1), ray.sign(2)};
     const std::uint8_t* reach = layout.empty_reach(octant_of(sign));
     Coord q;
@@ -855,23 +864,27 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& rg) {
     Tally tally;
     detail::RayWalk<std::int64_t> walk;
+    const FixedDir fixed{ortho_r};
     for (std::size_t n = rg.begin(); n != rg.end(); ++n) {
       const Coord p = points.points[n];
+      if (ortho) {
+        if (!(normals[n].dot(ortho_r) > 0.0)) {
+          out[n] = PointVisibility{};  // back facing
+          continue;
+        }
+        out[n] = Q.steps_table ? Q.walk_table(p, fixed, tally) : Q.walk_ray(p, fixed, walk, tally);
+        continue;
+      }
       // r̃_p, as the reference computes it: spec.world(p) per component (the same products and
       // sums; Eigen's packed form stalls here on a store-forwarding miss).
-      const Vec3 w(spec.origin.x() + spec.h * static_cast<double>(p.i),
-                   spec.origin.y() + spec.h * static_cast<double>(p.j),
-                   spec.origin.z() + spec.h * static_cast<double>(p.k));
-      ViewerDir r{camera, w};
-      if (ortho) {
-        r.r = ortho_r;  // to_viewer's value for every point
-        r.known = true;
-      }
-      if (!(ortho ? normals[n].dot(r.r) > 0.0 : front_facing(normals[n], centre, r))) {
+      ViewerDir r{camera, Vec3(spec.origin.x() + spec.h * static_cast<double>(p.i),
+                               spec.origin.y() + spec.h * static_cast<double>(p.j),
+                               spec.origin.z() + spec.h * static_cast<double>(p.k))};
+      if (!front_facing(normals[n], centre, r)) {
         out[n] = PointVisibility{};  // back facing
         continue;
       }
-      out[n] = Q.steps_table ? Q.walk_table(p, r, tally) : Q.walk_ray(p, r, walk, tally);
+      out[n] = Q.walk_ray(p, r, walk, tally);
     }
     tally.flush();
     progress.advance(rg.size());
