@@ -174,10 +174,6 @@ Wide floor_div(Wide n, Wide d) {
   return q;
 }
 
-/// Runs (slices of a 26-line in a box) at least this long are skipped in closed form
-/// (skip_within); shorter ones slice by slice.
-constexpr int kClosedFormRun = 8;
-
 int clamp_int(Wide x) {
   return x > INT_MAX ? INT_MAX : static_cast<int>(x);
 }
@@ -685,94 +681,67 @@ std::int32_t detail::RayWalk<Int>::skip_within(const int lo[3], const int hi[3])
     }
   }
   if (m_mode == Mode::Line26) {
-    // The voxel of the next slice, computed as next26 does, committed only if it lies in the
-    // box and in the grid (outside the grid next() ends the ray): in [blo, bhi], the box
-    // clipped to the grid. The terms stay in locals (constant indices, branch-free slices, as
-    // in next26_while) and are stored once at the end.
-    int blo[3], bhi[3];
-    for (int b = 0; b < 3; ++b) {
-      blo[b] = std::max(lo[b], 0);
-      bhi[b] = std::min(hi[b], m_dims[b] - 1);
-      if (blo[b] > bhi[b]) return 0;  // no voxel (not even the final one) can be in the box
-    }
-    const unsigned span[3] = {static_cast<unsigned>(bhi[0] - blo[0]),
-                              static_cast<unsigned>(bhi[1] - blo[1]),
-                              static_cast<unsigned>(bhi[2] - blo[2])};
+    // The voxel of the next slice, computed as next26 does, committed only if it is inside.
     const int a = m_a, b0 = m_b[0], b1 = m_b[1];
-    int v[3] = {m_v[0], m_v[1], m_v[2]};
-    int da[3] = {0, 0, 0}, d0[3] = {0, 0, 0}, d1[3] = {0, 0, 0};
-    da[a] = m_s[a];
-    d0[b0] = m_s[b0];
-    d1[b1] = m_s[b1];
-    const Int w0 = m_w[0], w1 = m_w[1], two_a = m_two_a;
-    Int r0 = m_r[0], r1 = m_r[1];
-    int t = m_t;
-    const int t_last = m_t_last;
-    auto store = [&] {
-      m_v[0] = v[0];
-      m_v[1] = v[1];
-      m_v[2] = v[2];
-      m_r[0] = r0;
-      m_r[1] = r1;
-      m_t = t;
-    };
     bool jumped = false;
     for (;;) {
-      if (t == t_last) {
-        store();
+      if (m_t == m_t_last) {
         // next26 would now append the voxel containing the target, if it differs.
         const Coord f = m_final;
-        const bool listed = m_has_final && f != Coord{v[0], v[1], v[2]};
-        if (listed && f.i >= blo[0] && f.i <= bhi[0] && f.j >= blo[1] && f.j <= bhi[1] &&
-            f.k >= blo[2] && f.k <= bhi[2]) {
+        const bool listed = m_has_final && f != Coord{m_v[0], m_v[1], m_v[2]} &&
+                            GridSpec{{m_dims[0], m_dims[1], m_dims[2]}}.contains(f);
+        if (listed && f.i >= lo[0] && f.i <= hi[0] && f.j >= lo[1] && f.j <= hi[1] &&
+            f.k >= lo[2] && f.k <= hi[2]) {
           m_mode = Mode::Done;
           return n + 1;
         }
         return n;  // next() appends the final voxel (outside the box) or ends
       }
-      const Int s0 = r0 + w0, s1 = r1 + w1;
-      const bool f0 = s0 >= 0, f1 = s1 >= 0;
-      int c[3];
-      for (int b = 0; b < 3; ++b) c[b] = v[b] + da[b] + (f0 ? d0[b] : 0) + (f1 ? d1[b] : 0);
-      if (static_cast<unsigned>(c[0] - blo[0]) > span[0] ||
-          static_cast<unsigned>(c[1] - blo[1]) > span[1] ||
-          static_cast<unsigned>(c[2] - blo[2]) > span[2])
-        break;
-      ++t;
-      v[0] = c[0];
-      v[1] = c[1];
-      v[2] = c[2];
-      r0 = s0 - (f0 ? two_a : Int(0));
-      r1 = s1 - (f1 ? two_a : Int(0));
+      const Int r0 = m_r[0] + m_w[0], r1 = m_r[1] + m_w[1];
+      const bool f0 = r0 >= 0, f1 = r1 >= 0;
+      const int va = m_v[a] + m_s[a];
+      const int v0 = m_v[b0] + (f0 ? m_s[b0] : 0);
+      const int v1 = m_v[b1] + (f1 ? m_s[b1] : 0);
+      if (va < lo[a] || va > hi[a] || v0 < lo[b0] || v0 > hi[b0] || v1 < lo[b1] || v1 > hi[b1])
+        return n;
+      if (static_cast<unsigned>(va) >= static_cast<unsigned>(m_dims[a]) ||
+          static_cast<unsigned>(v0) >= static_cast<unsigned>(m_dims[b0]) ||
+          static_cast<unsigned>(v1) >= static_cast<unsigned>(m_dims[b1]))
+        return n;  // next() ends the ray
+      ++m_t;
+      m_v[a] = va;
+      m_v[b0] = v0;
+      m_v[b1] = v1;
+      m_r[0] = r0 - (f0 ? m_two_a : Int(0));
+      m_r[1] = r1 - (f1 ? m_two_a : Int(0));
       ++n;
-      if (jumped || two_a >= (Wide(1) << 91)) continue;  // (products below stay < 2^123)
+      if (jumped || m_two_a >= (Wide(1) << 91)) continue;  // (products below stay < 2^123)
       // The slice just committed lies in the box; the following ones stay in it (and in the
       // grid) while no axis runs out of room. The next26 recurrence in closed form: with
       // r ∈ [−2A, 0), k more slices step a minor axis ⌊(r + k·w + 2A)/(2A)⌋ times, so at most
       // room_b steps allow k ≤ ⌊(2A·room_b − r − 1)/w⌋.
       jumped = true;
       auto room = [&](int b) -> Wide {
-        return m_s[b] > 0 ? Wide(bhi[b] - v[b]) : Wide(v[b] - blo[b]);
+        const int top = std::min(hi[b], m_dims[b] - 1), bottom = std::max(lo[b], 0);
+        return m_s[b] > 0 ? Wide(top - m_v[b]) : Wide(m_v[b] - bottom);
       };
-      // Four divisions: worth it only for long runs (a slice of the loop costs a few cycles).
-      if (room(a) < kClosedFormRun) continue;
-      Wide k = std::min<Wide>(room(a), t_last == INT_MAX ? Wide(INT_MAX) : Wide(t_last - t));
-      const Int w[2] = {w0, w1};
-      Int* r[2] = {&r0, &r1};
+      // Four 128-bit divisions: worth it only for long runs (not for one 8^3 brick).
+      if (room(a) < 8) continue;
+      Wide k = std::min<Wide>(room(a), m_t_last == INT_MAX ? Wide(INT_MAX) : Wide(m_t_last - m_t));
       for (int i = 0; i < 2; ++i)
-        if (w[i] != 0) k = std::min(k, floor_div(two_a * room(m_b[i]) - *r[i] - 1, Wide(w[i])));
+        if (m_w[i] != 0)
+          k = std::min(k, floor_div(m_two_a * room(m_b[i]) - m_r[i] - 1, Wide(m_w[i])));
       if (k <= 0) continue;
-      t += static_cast<int>(k);
-      v[a] += m_s[a] * static_cast<int>(k);
+      m_t += static_cast<int>(k);
+      m_v[a] += m_s[a] * static_cast<int>(k);
       for (int i = 0; i < 2; ++i) {
-        const Wide acc = *r[i] + k * w[i];
-        const Wide fires = floor_div(acc + two_a, Wide(two_a));
-        v[m_b[i]] += m_s[m_b[i]] * static_cast<int>(fires);
-        *r[i] = static_cast<Int>(acc - fires * two_a);
+        const Wide acc = m_r[i] + k * m_w[i];
+        const Wide fires = floor_div(acc + m_two_a, Wide(m_two_a));
+        m_v[m_b[i]] += m_s[m_b[i]] * static_cast<int>(fires);
+        m_r[i] = acc - fires * m_two_a;
       }
       n += static_cast<std::int32_t>(k);
     }
-    store();
   }
   return n;
 }
