@@ -198,18 +198,24 @@ TEST(Bvh, LineTraversalVisitsEveryTriangleTheSegmentMeetsAndNearestFindsTheMinim
   }
 }
 
-TEST(Bvh, NearestReturnsEveryExactTieLikeBruteForce) {
-  // A lattice of right triangles in z = 0 (two per unit square); the distance is the one to the
-  // nearest corner, so a point above a lattice vertex is exactly equidistant from every
-  // triangle sharing that vertex (up to 6), one above an edge midpoint from the 2 (or 4)
-  // triangles having one of its ends. Margin 0 is valid: the corner distance is never below the
-  // box distance. Oracle: brute force over all triangles; slack 0 (ties only) and 0.3.
+/// Two right triangles per unit square of [0, 8]² in z = 0.
+std::vector<Bvh::Corners> lattice_triangles() {
   std::vector<Bvh::Corners> tris;
   for (int i = 0; i < 8; ++i)
     for (int j = 0; j < 8; ++j) {
       tris.push_back({Vec3(i, j, 0), Vec3(i + 1, j, 0), Vec3(i, j + 1, 0)});
       tris.push_back({Vec3(i + 1, j + 1, 0), Vec3(i, j + 1, 0), Vec3(i + 1, j, 0)});
     }
+  return tris;
+}
+
+TEST(Bvh, NearestReturnsEveryExactTieLikeBruteForce) {
+  // A lattice of right triangles in z = 0 (two per unit square); the distance is the one to the
+  // nearest corner, so a point above a lattice vertex is exactly equidistant from every
+  // triangle sharing that vertex (up to 6), one above an edge midpoint from the 2 (or 4)
+  // triangles having one of its ends. Margin 0 is valid: the corner distance is never below the
+  // box distance. Oracle: brute force over all triangles; slack 0 (ties only) and 0.3.
+  const std::vector<Bvh::Corners> tris = lattice_triangles();
   const detail::Bvh bvh(tris);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uni(-1, 9);
@@ -296,12 +302,7 @@ TEST(CellGrid, ExactTiesOnCellFacesAndAFlatMeshMatchBruteForce) {
   // The lattice of NearestReturnsEveryExactTieLikeBruteForce: flat (one cell thick), cell edge
   // 1 (every triangle's extent), so points above lattice vertices and edge midpoints lie exactly
   // on cell faces and are exactly equidistant from several triangles.
-  std::vector<Bvh::Corners> tris;
-  for (int i = 0; i < 8; ++i)
-    for (int j = 0; j < 8; ++j) {
-      tris.push_back({Vec3(i, j, 0), Vec3(i + 1, j, 0), Vec3(i, j + 1, 0)});
-      tris.push_back({Vec3(i + 1, j + 1, 0), Vec3(i, j + 1, 0), Vec3(i + 1, j, 0)});
-    }
+  const std::vector<Bvh::Corners> tris = lattice_triangles();
   const detail::CellGrid grid(tris);
   ASSERT_FALSE(grid.empty());
   EXPECT_EQ(grid.cell_size(), 1.0);
