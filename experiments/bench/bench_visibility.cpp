@@ -5,7 +5,8 @@
 //  - BM_VisFast:      the fast path on a prebuilt VisibilityAccel, all threads (2 cores);
 //    BM_VisFastOneThread the same on one thread, in CPU time (steadier on a shared machine);
 //  - BM_VisReference: the plain walk (VisibilityOptions::reference), one thread;
-//  - BM_VisExactMesh: exact mesh visibility (MeshReference, CGAL AABB), all threads.
+//  - BM_VisExactMesh: exact mesh visibility (MeshReference, certified backend), all threads
+//    (its CGAL-backend twin, the in-run baseline: BM_ExactVisibleMeshCgal/512, bench_exact.cpp).
 // BM_VisFast's counter eff_steps_per_s is the number of voxels the plain reference walks (the
 // steps of every ray, identical in both paths) divided by the fast path's time.
 // BM_VisAccelBuild times the structure's construction (once per scene, not per view), and
