@@ -780,8 +780,8 @@ TEST(FastVisibility, ShortcutsAreTakenAndExact) {
   EXPECT_GT(counts.past_objects - past_start, 2000u);
 }
 
-// RayWalk::next6_while / next26_while (the fast path's inner walk) list exactly the voxels of
-// next() on DiscreteRay, with the step count, whichever voxels the predicate lets pass.
+// RayWalk::next_while (next6_while / next26_while: the fast path's inner walk) lists exactly the
+// voxels of next() on DiscreteRay, with the step count, whichever voxels the predicate lets pass.
 TEST(FastVisibility, WalkWhileListsTheDiscreteRaysVoxels) {
   const std::array<int, 3> dims{40, 33, 50};
   std::mt19937 rng(20261218);
@@ -827,16 +827,7 @@ TEST(FastVisibility, WalkWhileListsTheDiscreteRaysVoxels) {
     };
     for (;;) {
       Coord q;
-      bool listed;
-      if (walk.is_walk6()) {
-        listed = walk.next6_while(q, steps, pass);
-      } else if (walk.is_line26()) {
-        listed = walk.next26_while(q, steps, pass);
-      } else {
-        listed = walk.next(q);
-        steps += listed;
-      }
-      if (!listed) break;
+      if (!walk.next_while(q, steps, pass)) break;
       got.push_back(q);
       ASSERT_EQ(steps, static_cast<std::int32_t>(got.size()));
     }

@@ -76,6 +76,16 @@ class RayWalk {
   /// be the line's last one (a point target's final voxel), which pass has not seen.
   template <class Pass>
   bool next26_while(Coord& out, std::int32_t& steps, Pass&& pass);
+  /// The fast path's inner step: next6_while / next26_while for the walks that have them, else
+  /// one next() (++steps when it lists a voxel, which pass does not see).
+  template <class Pass>
+  [[gnu::always_inline]] bool next_while(Coord& out, std::int32_t& steps, Pass&& pass) {
+    if (is_walk6()) return next6_while(out, steps, pass);
+    if (is_line26()) return next26_while(out, steps, pass);
+    const bool listed = next(out);
+    steps += listed;
+    return listed;
+  }
   bool is_exact() const { return m_exact; }
   std::int32_t skip_within(const int lo[3], const int hi[3]);
   std::int32_t jump_within(const int lo[3], const int hi[3]);

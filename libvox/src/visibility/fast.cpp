@@ -759,14 +759,7 @@ struct Query {
       if constexpr (std::is_same_v<Ray, detail::RayWalk<std::int64_t>>) {
         // 6- and 26-rays: the walk runs on its own over the voxels the loop would pass at
         // once.
-        if (ray.is_walk6()) {
-          listed = ray.next6_while(q, steps, passes);
-        } else if (ray.is_line26()) {
-          listed = ray.next26_while(q, steps, passes);
-        } else {
-          listed = ray.next(q);
-          steps += listed;
-        }
+        listed = ray.next_while(q, steps, passes);
       } else {
         listed = ray.next(q);
         steps += listed;
@@ -850,14 +843,14 @@ std::vector<PointVisibility> run(const VisibilityAccel& accel, const SurfacePoin
           options.criterion.kind,
           options.criterion.skip,
           RayTarget::toward_point(spec.index(camera.centre()))};
-  std::optional<StepTable> table;
-  if (!camera.is_perspective() && !mixed && !points.points.empty()) {
-    table.emplace(camera.to_viewer(spec.world(points.points[0])), spec.dims, options.rays);
-    Q.steps_table = &*table;
-  }
   // r̃_p: one value for an orthographic camera; per point from the centre otherwise.
   const bool ortho = !camera.is_perspective();
   const Vec3 ortho_r = ortho ? camera.to_viewer(Vec3::Zero()) : Vec3::Zero();
+  std::optional<StepTable> table;
+  if (ortho && !mixed && !points.points.empty()) {
+    table.emplace(ortho_r, spec.dims, options.rays);
+    Q.steps_table = &*table;
+  }
   const Vec3 centre = ortho ? Vec3::Zero() : camera.centre();
   std::vector<PointVisibility> out(points.size());
   ProgressScope progress("visibility", points.size());
