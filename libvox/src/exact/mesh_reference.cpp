@@ -462,18 +462,7 @@ std::vector<std::uint8_t> MeshReference::exact_visible(const ClosestPoints& cp,
 std::vector<std::uint8_t> MeshReference::exact_visible(const GridSpec& spec,
                                                        const SurfacePoints& points,
                                                        const Camera& camera) const {
-  require_solids(points);
-  std::vector<std::uint8_t> out(points.size(), 0);
-  ProgressScope progress("exact reference", points.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, points.size(), 64),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t n = r.begin(); n != r.end(); ++n)
-          out[n] =
-              query_point(points.objects[n], spec.world(points.points[n]), camera).is_visible();
-        progress.advance(r.size());
-      });
-  return out;
+  return exact_visible(closest_points(spec, points), camera);
 }
 
 int MeshReference::solid_of(ObjectId id) const {

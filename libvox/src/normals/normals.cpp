@@ -33,8 +33,6 @@ namespace vox {
 
 namespace {
 
-constexpr int kMaxRadius = NormalSpec::kMaxFixedRadius;
-
 const char* window_name(NormalSpec::Window w) {
   return w == NormalSpec::Window::Ball ? "ball" : "cube";
 }
@@ -241,9 +239,9 @@ NormalSpec NormalSpec::parse(const std::string& text) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || used != value.size() || r < 1 || r > kMaxRadius)
+      if (used == 0 || used != value.size() || r < 1 || r > NormalSpec::kMaxFixedRadius)
         return fail("bad radius '" + key + "=" + value + "' (an integer 1.." +
-                    std::to_string(kMaxRadius) + ")");
+                    std::to_string(NormalSpec::kMaxFixedRadius) + ")");
       (key == "r" ? s.radius : s.offset_radius) = r;
     } else if (key == "k") {
       double k = 0;

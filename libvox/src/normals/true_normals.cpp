@@ -339,7 +339,6 @@ TrueNormals::Query TrueNormals::query(int solid, const Vec3& p_ws) const {
     // ~1e-16 relative), the same assumption under which the CGAL box query finds them.
     // The search's results are kept (few: ~5 per query) for the loop below, which would
     // compute the very same values again (same function, same corner doubles).
-    evaluated.clear();
     const auto own = [&](std::uint32_t t, const detail::Bvh::Corners& c) {
       const TriangleClosest tc = closest_on_triangle(p_ws, c[0], c[1], c[2]);
       evaluated.push_back({t, tc});

@@ -144,20 +144,21 @@ class MeshReference final : public ExactSolids {
   ExactPointQuery query_point(ObjectId object, const Vec3& p_ws, const Camera& camera) const;
 
   /// query_point(...).is_visible() for every surface point (voxel centre in world space), in
-  /// the order of `points`: 1 = exactly visible. Parallel (TBB), deterministic.
+  /// the order of `points`: 1 = exactly visible. Parallel (TBB), deterministic. It is
+  /// exact_visible(closest_points(spec, points), camera).
   /// \throws InvalidInput naming the first object of `points` without a solid.
   std::vector<std::uint8_t> exact_visible(const GridSpec& spec, const SurfacePoints& points,
                                           const Camera& camera) const;
   /// The camera-independent half of exact_visible: m(p) and its true normal N for every point
   /// (at spec.world(point)), in the order of `points`. Parallel, deterministic. Views of one
   /// scene share it (ExactReference::visible computes it once). 48 bytes per point.
-  /// 	hrows InvalidInput as exact_visible.
+  /// \throws InvalidInput as exact_visible.
   struct ClosestPoints {
     std::vector<Vec3> closest, normal;
   };
   ClosestPoints closest_points(const GridSpec& spec, const SurfacePoints& points) const;
-  /// exact_visible(spec, points, camera) from cp = closest_points(spec, points): the same
-  /// bytes (the same decision on the same m(p) and N), without the nearest searches.
+  /// The decisions of exact_visible from cp = closest_points(spec, points), without the nearest
+  /// searches (query_point's decision on the same m(p) and N).
   std::vector<std::uint8_t> exact_visible(const ClosestPoints& cp, const Camera& camera) const;
   std::vector<std::uint8_t> exact_visible(const ClassifiedScene& scene, const SurfacePoints& points,
                                           const Camera& camera) const {
